@@ -1,0 +1,36 @@
+"""impl: *3D Math Primer for Graphics and Game Development* (Dunn & Parberry) in Python.
+
+Conventions, stated once for the whole package (the book's, ch. 2-11 and 15):
+
+=====================  ===================================================================
+Handedness             Left-handed: +x right, +y up, +z forward. World: +x east, +z north.
+                       The camera looks along +z (camera space: +x right, +y up).
+Vectors and matrices   Row vectors multiplied on the left, ``v' = v @ M``; transforms chain
+                       left to right (``v @ A @ B`` applies A first). Row i of M is the image
+                       of basis vector i. Translation is the last row of a 4x4 / 4x3 matrix.
+Positive rotation      Left-hand rule: looking from the positive end of the axis toward the
+                       origin, positive angles turn clockwise (8.2.2). Angles are radians in
+                       the math API; degrees in scene fixtures.
+Euler angles           heading-pitch-bank (intrinsic Y, X, Z), object->inertial; canonical
+                       ranges heading, bank in (-pi, pi], pitch in [-pi/2, pi/2]; bank = 0 at
+                       gimbal lock (10.3).
+Quaternions            ``[w, x, y, z]``. ``book_product(a, b)`` is the book's ``a*b``
+                       (= Hamilton ``b a``): "a, then b", like ``M(a) @ M(b)``.
+                       ``hamilton_product`` is offered too, named as such (10.4.8).
+Front faces            Triangles listed clockwise seen from the front; on screen (y down)
+                       clockwise = front-facing (12.6.1, 15.9.1).
+Screen / texture       Screen origin top-left, +y down; pixel centres at (i + 0.5, j + 0.5).
+                       Texture uv origin top-left (v = 0 is the top row, 15.6).
+Images                 ``(H, W, C)`` float arrays, linear RGB, row 0 = top.
+Depth buffer           Cleared to "infinitely far"; smaller camera z wins (15.5).
+Batching               Every math function takes arrays of any leading shape, broadcasts, and
+                       keeps float32 as float32; the book's classes wrap those functions.
+Errors                 A miss is a result (``t = inf``, a mask), never an exception; malformed
+                       input raises ``ValueError`` naming the expected and the actual value.
+=====================  ===================================================================
+
+Where the book's text or code is wrong, the corrected form is implemented and a
+regression test would fail on the printed form (see tests/chapters).
+"""
+
+__version__ = "0.1.0"
