@@ -1,0 +1,183 @@
+"""Golden images on disk (contract F): layout, atomic writing, reading and staleness.
+
+``golden/NAME/`` holds ``gbuffer.exr`` (the G-buffer keys of contract E as float32 channels),
+``book.exr`` (RGB), for ``[pbr]`` scenes ``pbr.exr`` (mean) and ``pbr_variance.exr`` (per-pixel
+variance of ONE sample: the standard error of the mean is ``sqrt(var / spp)``), ``preview.png``
+and ``meta.json``. A golden is *stale* when ``meta.json``'s ``scene_sha256`` differs from the
+loaded scene's ``sha256`` (or a pass the scene needs is absent).
+
+Relative ``root`` folders are resolved against the repository root (the folder holding the
+``reference`` package), so the harness finds the goldens whatever its working directory.
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import uuid
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .exr import read_exr, read_rgb_exr, write_exr, write_png, write_rgb_exr
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+FORMAT_VERSION = 1
+
+# G-buffer key -> (EXR channel suffixes, dtype); ids are stored as exact float32 integers.
+GBUFFER_LAYOUT: dict[str, tuple[tuple[str, ...], type]] = {
+    "depth": ((), np.float32),
+    "normal": (("X", "Y", "Z"), np.float32),
+    "geo_normal": (("X", "Y", "Z"), np.float32),
+    "uv": (("U", "V"), np.float32),
+    "object_id": ((), np.int32),
+    "triangle_id": ((), np.int32),
+    "albedo": (("R", "G", "B"), np.float32),
+}
+IMAGE_FILES = {"book": "book.exr", "pbr": "pbr.exr", "pbr_variance": "pbr_variance.exr"}
+
+
+def resolve_root(root: str | Path = "golden") -> Path:
+    root = Path(root)
+    return root if root.is_absolute() else REPO_ROOT / root
+
+
+@dataclass
+class Golden:
+    """One scene's golden images; ``None`` fields where a file is absent."""
+    name: str
+    path: Path
+    meta: dict = field(default_factory=dict)
+    gbuffer: dict[str, np.ndarray] | None = None
+    book: np.ndarray | None = None
+    pbr: np.ndarray | None = None
+    pbr_variance: np.ndarray | None = None
+
+    @property
+    def exists(self) -> bool:
+        return bool(self.meta)
+
+
+def gbuffer_to_channels(gbuffer: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Flatten G-buffer arrays to named (H, W) channels ("normal.X", ...)."""
+    missing = set(GBUFFER_LAYOUT) - set(gbuffer)
+    if missing:
+        raise ValueError(f"G-buffer: expected keys {sorted(GBUFFER_LAYOUT)}, missing {sorted(missing)}")
+    channels = {}
+    for key, (suffixes, _) in GBUFFER_LAYOUT.items():
+        a = np.asarray(gbuffer[key])
+        if not suffixes:
+            channels[key] = a.astype(np.float32)
+        for k, s in enumerate(suffixes):
+            channels[f"{key}.{s}"] = a[..., k].astype(np.float32)
+    return channels
+
+
+def channels_to_gbuffer(channels: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Inverse of :func:`gbuffer_to_channels`, with contract E's dtypes."""
+    out = {}
+    for key, (suffixes, dtype) in GBUFFER_LAYOUT.items():
+        names = [key] if not suffixes else [f"{key}.{s}" for s in suffixes]
+        absent = [n for n in names if n not in channels]
+        if absent:
+            raise ValueError(f"gbuffer.exr: expected channels {names}, missing {absent}")
+        a = channels[names[0]] if not suffixes else np.stack([channels[n] for n in names], -1)
+        out[key] = np.rint(a).astype(dtype) if dtype is np.int32 else a.astype(dtype)
+    return out
+
+
+def read_golden(name: str, root: str | Path = "golden") -> Golden:
+    """Read ``root/name/`` (contract F); a missing folder gives a Golden with ``exists == False``."""
+    folder = resolve_root(root) / name
+    golden = Golden(name=name, path=folder)
+    meta_path = folder / "meta.json"
+    if not meta_path.is_file():
+        return golden
+    golden.meta = json.loads(meta_path.read_text())
+    if (folder / "gbuffer.exr").is_file():
+        golden.gbuffer = channels_to_gbuffer(read_exr(folder / "gbuffer.exr"))
+    for key, filename in IMAGE_FILES.items():
+        if (folder / filename).is_file():
+            setattr(golden, key, read_rgb_exr(folder / filename))
+    return golden
+
+
+def required_files(scene) -> list[str]:
+    files = ["meta.json", "gbuffer.exr", "book.exr"]
+    if scene.pbr is not None:
+        files += ["pbr.exr", "pbr_variance.exr"]
+    return files
+
+
+def golden_status(scene, root: str | Path = "golden") -> str:
+    """"missing" (no meta.json), "stale" (scene hash differs or a needed pass is absent) or "ok"."""
+    folder = resolve_root(root) / scene.name
+    meta_path = folder / "meta.json"
+    if not meta_path.is_file():
+        return "missing"
+    try:
+        meta = json.loads(meta_path.read_text())
+    except json.JSONDecodeError:
+        return "stale"
+    if meta.get("scene_sha256") != scene.sha256:
+        return "stale"
+    if not all((folder / f).is_file() for f in required_files(scene)):
+        return "stale"
+    return "ok"
+
+
+def write_golden_folder(folder: Path, *, gbuffer: dict, book: np.ndarray, meta: dict,
+                        preview: np.ndarray, pbr: np.ndarray | None = None,
+                        pbr_variance: np.ndarray | None = None) -> None:
+    """Write every file of one golden into ``folder`` (which must exist)."""
+    write_exr(folder / "gbuffer.exr", gbuffer_to_channels(gbuffer))
+    write_rgb_exr(folder / "book.exr", book)
+    if pbr is not None:
+        write_rgb_exr(folder / "pbr.exr", pbr)
+        write_rgb_exr(folder / "pbr_variance.exr", pbr_variance)
+    write_png(folder / "preview.png", preview)
+    (folder / "meta.json").write_text(json.dumps(dict(meta, format_version=FORMAT_VERSION),
+                                                 indent=2, sort_keys=True) + "\n")
+
+
+def write_golden_atomic(name: str, root: str | Path, write) -> Path:
+    """Call ``write(tmp_folder)`` to fill a temporary folder next to ``root/name``, then swap
+    it into place. If ``write`` raises, the previous golden is left untouched."""
+    root = resolve_root(root)
+    root.mkdir(parents=True, exist_ok=True)
+    final = root / name
+    token = uuid.uuid4().hex[:8]
+    tmp = root / f".{name}.tmp-{token}"
+    tmp.mkdir()
+    try:
+        write(tmp)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    old = root / f".{name}.old-{token}"
+    if final.exists():
+        os.rename(final, old)
+    os.rename(tmp, final)
+    shutil.rmtree(old, ignore_errors=True)
+    return final
+
+
+def remove_leftovers(root: str | Path = "golden") -> list[Path]:
+    """Delete temporary folders left by interrupted writes (``.NAME.tmp-*``) and restore a
+    golden whose swap was interrupted between its two renames (``.NAME.old-*``)."""
+    root = resolve_root(root)
+    removed = []
+    if not root.is_dir():
+        return removed
+    for p in sorted(root.glob(".*.tmp-*")):
+        shutil.rmtree(p, ignore_errors=True)
+        removed.append(p)
+    for p in sorted(root.glob(".*.old-*")):
+        final = root / p.name[1:].rsplit(".old-", 1)[0]
+        if final.exists():
+            shutil.rmtree(p, ignore_errors=True)
+        else:
+            os.rename(p, final)
+        removed.append(p)
+    return removed
