@@ -1,0 +1,11 @@
+"""impl.math: chapters 2-11 of the book, batched numpy functions plus the book's classes.
+
+Modules (one concept each): ``vector`` (ch 5), ``matrix`` (ch 7, 9), ``transform`` (ch 8),
+``classify`` (8.8), ``matrix4`` (9.4 homogeneous), ``euler`` (10.3, 10.6), ``quaternion``
+(10.4, 10.6), ``mathutil`` (11.1); classes ``Vector3`` (6.1), ``EulerAngles`` (11.2),
+``Quaternion`` (11.3), ``RotationMatrix`` (11.4), ``Matrix4x3`` (11.5). Conventions: see ``impl``.
+"""
+
+from . import euler, matrix, matrix4, mathutil, quaternion, transform
+
+__all__ = ["euler", "matrix", "matrix4", "mathutil", "quaternion", "transform"]

@@ -1,0 +1,184 @@
+"""Batched heading-pitch-bank Euler angles (10.3) and their conversions (10.6).
+
+Angles are radians; heading about y, then pitch about the object's x, then bank about the
+object's z (intrinsic Y-X-Z). Functions that take Euler angles accept ``(heading, pitch, bank)``
+(broadcast) or one ``(..., 3)`` array as the first argument; functions that return them give a
+``(..., 3)`` array ``[heading, pitch, bank]`` in canonical form: heading, bank in (-pi, pi],
+pitch in [-pi/2, pi/2], and bank = 0 at gimbal lock (pitch = +-pi/2 to working precision).
+
+Matrix convention (row vectors): ``v_inertial = v_object @ object_to_inertial_matrix(e)``.
+Numerically ``inertial_to_object_matrix(e)`` equals scipy's
+``Rotation.from_euler("YXZ", e).as_matrix()`` (column vectors) and ``object_to_inertial_quaternion``
+equals its quaternion (tests/chapters/test_ch10_scipy_oracle.py).
+"""
+
+import numpy as np
+
+from . import _kernels
+from ._arrays import as_float, check_trailing, flatten_batch
+from .mathutil import wrap_canonical
+
+__all__ = [
+    "object_to_inertial_matrix", "inertial_to_object_matrix",
+    "from_object_to_inertial_matrix", "from_inertial_to_object_matrix",
+    "object_to_inertial_quaternion", "inertial_to_object_quaternion",
+    "from_object_to_inertial_quaternion", "from_inertial_to_object_quaternion",
+    "canonize", "is_canonical", "interpolate", "default_gimbal_tolerance",
+]
+
+
+def _hpb(heading, pitch, bank):
+    if pitch is None and bank is None:
+        e = check_trailing(as_float(heading), (3,), "euler")
+        return e[..., 0], e[..., 1], e[..., 2]
+    if pitch is None or bank is None:
+        raise ValueError("Euler angles: pass heading, pitch and bank, or one (..., 3) array alone; "
+                         f"got pitch={pitch!r}, bank={bank!r}")
+    return as_float(heading, pitch, bank)
+
+
+def default_gimbal_tolerance(dtype):
+    """64 machine epsilons of ``dtype``: |pitch| within this of pi/2 (or cos(pitch) below it) is
+    treated as gimbal lock; the orientation then changes by at most about this angle."""
+    return 64 * float(np.finfo(dtype).eps)
+
+
+def _euler_matrix(heading, pitch, bank, object_to_inertial):
+    h, p, b = _hpb(heading, pitch, bank)
+    lead, (fh, fp, fb) = flatten_batch([h, p, b], [0, 0, 0])
+    out = np.empty((fh.shape[0], 3, 3), dtype=h.dtype)
+    _kernels.euler_to_matrix(fh, fp, fb, object_to_inertial, out)
+    return out.reshape(lead + (3, 3))
+
+
+def inertial_to_object_matrix(heading, pitch=None, bank=None):
+    """Eq 10.21, M = H P B = Ry(-h) Rx(-p) Rz(-b): ``v_object = v_inertial @ M`` (..., 3, 3)."""
+    return _euler_matrix(heading, pitch, bank, False)
+
+
+def object_to_inertial_matrix(heading, pitch=None, bank=None):
+    """Eq 10.22, M = Rz(b) Rx(p) Ry(h) (the transpose of 10.21): ``v_inertial = v_object @ M``."""
+    return _euler_matrix(heading, pitch, bank, True)
+
+
+def _angles_from(sp, cp_a, cp_b, h_y, h_x, b_y, b_x, g_y, g_x, tol):
+    """Shared body of 10.6.2 and 10.6.6: pitch = atan2(sp, cos p) (no asin/clamp needed),
+    heading and bank by atan2; where cos p <= tol (gimbal lock) bank = 0 and the heading
+    comes from the gimbal pair (g_y, g_x)."""
+    cp = np.hypot(cp_a, cp_b)
+    lock = cp <= tol
+    pitch = np.where(lock, np.copysign(np.pi / 2, sp), np.arctan2(sp, cp))
+    heading = np.where(lock, np.arctan2(g_y + 0.0, g_x), np.arctan2(h_y + 0.0, h_x))
+    bank = np.where(lock, 0.0, np.arctan2(b_y + 0.0, b_x))
+    out = np.stack([wrap_canonical(heading), pitch, bank], axis=-1)
+    return out.astype(sp.dtype, copy=False)
+
+
+def _tol(x, tol):
+    return default_gimbal_tolerance(x.dtype) if tol is None else tol
+
+
+def from_inertial_to_object_matrix(m, gimbal_tolerance=None):
+    """Canonical Euler angles of an inertial->object rotation matrix (10.6.2, Listing 10.3 fixed:
+    the gimbal test is on |sin p|, here on cos p = hypot(m21, m22) <= tolerance)."""
+    m = check_trailing(as_float(m), (3, 3), "m")
+    g = lambda i, j: m[..., i - 1, j - 1]
+    return _angles_from(-g(2, 3), g(2, 1), g(2, 2), g(1, 3), g(3, 3), g(2, 1), g(2, 2),
+                        -g(3, 1), g(1, 1), _tol(m, gimbal_tolerance))
+
+
+def from_object_to_inertial_matrix(m, gimbal_tolerance=None):
+    """Canonical Euler angles of an object->inertial rotation matrix (exercise 10.7(5)):
+    p = asin(-m32), h = atan2(m31, m33), b = atan2(m12, m22); gimbal: h = atan2(-m13, m11)."""
+    m = check_trailing(as_float(m), (3, 3), "m")
+    g = lambda i, j: m[..., i - 1, j - 1]
+    return _angles_from(-g(3, 2), g(1, 2), g(2, 2), g(3, 1), g(3, 3), g(1, 2), g(2, 2),
+                        -g(1, 3), g(1, 1), _tol(m, gimbal_tolerance))
+
+
+def _half(heading, pitch, bank):
+    h, p, b = _hpb(heading, pitch, bank)
+    return (np.cos(h / 2), np.sin(h / 2), np.cos(p / 2), np.sin(p / 2),
+            np.cos(b / 2), np.sin(b / 2))
+
+
+def object_to_inertial_quaternion(heading, pitch=None, bank=None):
+    """Eq 10.25: q_object->inertial = conj(q_inertial->object), half angles, (..., 4)."""
+    ch, sh, cp, sp, cb, sb = _half(heading, pitch, bank)
+    return np.stack([ch * cp * cb + sh * sp * sb, ch * sp * cb + sh * cp * sb,
+                     -ch * sp * sb + sh * cp * cb, -sh * sp * cb + ch * cp * sb], axis=-1)
+
+
+def inertial_to_object_quaternion(heading, pitch=None, bank=None):
+    """Eq 10.24: q_inertial->object = h p b (book product of the negated-angle axis rotations)."""
+    ch, sh, cp, sp, cb, sb = _half(heading, pitch, bank)
+    return np.stack([ch * cp * cb + sh * sp * sb, -ch * sp * cb - sh * cp * sb,
+                     ch * sp * sb - sh * cp * cb, sh * sp * cb - ch * cp * sb], axis=-1)
+
+
+def from_inertial_to_object_quaternion(q, gimbal_tolerance=None):
+    """Canonical Euler angles of q_inertial->object (10.6.6, Listing 10.5 made exact).
+
+    sin p = -2(yz + wx), h = atan2(xz - wy, 1/2 - x^2 - y^2), b = atan2(xy - wz, 1/2 - x^2 - z^2);
+    gimbal: h = atan2(-xz - wy, 1/2 - y^2 - z^2). The listing's ``|sp| > 0.9999`` branch with
+    p = (pi/2) sp is replaced by atan2 and a cos p test (the listing is off by up to 0.013 rad).
+    """
+    q = check_trailing(as_float(q), (4,), "q")
+    w, x, y, z = (q[..., i] for i in range(4))
+    m21, m22 = 2 * (x * y - w * z), 1 - 2 * (x * x + z * z)
+    return _angles_from(-2 * (y * z + w * x), m21, m22, x * z - w * y, 0.5 - x * x - y * y,
+                        x * y - w * z, 0.5 - x * x - z * z, -x * z - w * y, 0.5 - y * y - z * z,
+                        _tol(q, gimbal_tolerance))
+
+
+def from_object_to_inertial_quaternion(q, gimbal_tolerance=None):
+    """Canonical Euler angles of q_object->inertial (10.6.6, Listing 10.6 made exact)."""
+    q = check_trailing(as_float(q), (4,), "q")
+    w, x, y, z = (q[..., i] for i in range(4))
+    m12, m22 = 2 * (x * y + w * z), 1 - 2 * (x * x + z * z)
+    return _angles_from(-2 * (y * z - w * x), m12, m22, x * z + w * y, 0.5 - x * x - y * y,
+                        x * y + w * z, 0.5 - x * x - z * z, -x * z + w * y, 0.5 - y * y - z * z,
+                        _tol(q, gimbal_tolerance))
+
+
+def canonize(heading, pitch=None, bank=None, gimbal_tolerance=None):
+    """The canonical Euler angles of the same orientation (10.3.4, EulerAngles::canonize fixed).
+
+    Pitch is wrapped and folded into [-pi/2, pi/2] (heading and bank += pi when folded); at
+    gimbal lock (|pitch| > pi/2 - tolerance) the bank is moved into the heading with the
+    correct sign, (h, +90, b) = (h - b, +90, 0) and (h, -90, b) = (h + b, -90, 0) (the book adds
+    the bank in both cases). The book's class uses tolerance 1e-4; the default here is
+    ``default_gimbal_tolerance`` so the orientation is kept to working precision.
+    """
+    h, p, b = _hpb(heading, pitch, bank)
+    tol = _tol(h, gimbal_tolerance)
+    p = wrap_canonical(p)
+    up = p > np.pi / 2
+    down = p < -np.pi / 2
+    folded = up | down
+    p = np.where(up, np.pi - p, np.where(down, -np.pi - p, p))
+    h = h + np.where(folded, np.pi, 0)
+    b = b + np.where(folded, np.pi, 0)
+    lock = np.abs(p) > np.pi / 2 - tol
+    h = np.where(lock, h - np.sign(p) * b, h)
+    b = np.where(lock, 0, b)
+    out = np.stack(np.broadcast_arrays(wrap_canonical(h), p, wrap_canonical(b)), axis=-1)
+    return out.astype(h.dtype, copy=False)
+
+
+def is_canonical(heading, pitch=None, bank=None, gimbal_tolerance=None):
+    """Mask: heading, bank in (-pi, pi], pitch in [-pi/2, pi/2], bank = 0 at gimbal lock."""
+    h, p, b = _hpb(heading, pitch, bank)
+    tol = _tol(h, gimbal_tolerance)
+    ok = (h > -np.pi) & (h <= np.pi) & (b > -np.pi) & (b <= np.pi) & (np.abs(p) <= np.pi / 2)
+    return ok & ((np.abs(p) <= np.pi / 2 - tol) | (b == 0))
+
+
+def interpolate(e0, e1, t):
+    """Naive Euler interpolation on the shortest arc per angle (10.3.4): both ends canonized,
+    delta wrapped into [-pi, pi) by wrap(x) = x - 2 pi floor((x + pi) / 2 pi), then e0 + t delta."""
+    e0, e1, t = as_float(e0, e1, t)
+    a = canonize(e0)
+    d = canonize(e1) - a
+    d = d - 2 * np.pi * np.floor((d + np.pi) / (2 * np.pi))
+    return a + t[..., None] * d
