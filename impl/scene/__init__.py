@@ -1,7 +1,13 @@
 """Scene fixtures (TOML): schema, validation, loading and tessellation into plain data
-(:mod:`impl.scene.model`) read by both ``impl.render`` and the Mitsuba ``reference``."""
+(:mod:`impl.scene.model`) read by both ``impl.render`` and the Mitsuba ``reference``.
+
+``load_scene(path, root=None) -> Scene``, ``list_fixtures(root="tests/scenes")`` and
+``SceneError`` are the public entry points; the format is described in tests/scenes/README.md.
+"""
+from .errors import SceneError
+from .loader import list_fixtures, load_scene
 from .model import (Attenuation, Camera, Fog, Image, Light, Lighting, Material, Object, Pbr,
                     Scene, Texture)
 
 __all__ = ["Attenuation", "Camera", "Fog", "Image", "Light", "Lighting", "Material", "Object",
-           "Pbr", "Scene", "Texture"]
+           "Pbr", "Scene", "SceneError", "Texture", "list_fixtures", "load_scene"]

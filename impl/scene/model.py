@@ -182,3 +182,4 @@ class Scene:
     pbr: Pbr | None
     compare: dict                     # raw [compare] table for the harness
     visibility: dict                  # raw [visibility] table for impl.visibility
+    files: tuple[Path, ...] = ()      # mesh/texture files referenced (resolved), first-use order

@@ -1,0 +1,270 @@
+"""Parser of ``[[objects]]``: the mesh (tessellated through :mod:`impl.mesh`), its placement
+(position, heading-pitch-bank or quaternion, scale: 10.3, 10.4, 8.3), its material and
+texture (15.4, 15.6), and ``array`` expansion into identical copies."""
+from __future__ import annotations
+
+import inspect
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from .files import resolve_inside
+from .model import Material, Object, Texture
+from .schema import Checker
+from .sections import parse_orientation
+from .textures import BUILTINS, builtin, read_texture
+
+GENERATOR_NAMES = ("box", "cone", "cylinder", "icosphere", "plane", "quad", "sphere", "teapot", "torus")
+INLINE_KINDS = ("triangles", "strip", "fan")
+MESH_KINDS = GENERATOR_NAMES + ("file",) + INLINE_KINDS
+MAX_ARRAY_COPIES = 10000
+
+OBJECT_KEYS = {"name", "group", "mesh", "params", "file", "vertices", "indices", "uvs",
+               "vertex_normals", "normals", "weld", "position", "orientation", "quaternion",
+               "scale", "shading", "cull", "array", "material"}
+MATERIAL_KEYS = {"diffuse", "specular", "shininess", "texture", "texture_filter", "texture_wrap",
+                 "opacity", "alpha_cutoff"}
+# keys that only apply to some mesh kinds
+KIND_KEYS = {"params": GENERATOR_NAMES, "file": ("file",), "vertices": INLINE_KINDS,
+             "indices": INLINE_KINDS, "uvs": INLINE_KINDS, "vertex_normals": INLINE_KINDS}
+
+
+@dataclass
+class Context:
+    """What object parsing needs besides the table: the checker, the folders, and the
+    referenced files and texture cache it fills."""
+    ck: Checker
+    base: Path                                     # folder of the fixture
+    root: Path                                     # fixtures folder (paths may not leave it)
+    files: list[Path] = field(default_factory=list)   # referenced files, first-use order
+    builtins: list[str] = field(default_factory=list)  # builtin textures used
+    textures: dict = field(default_factory=dict)       # source -> texels
+
+    def use_file(self, path: Path) -> None:
+        if path not in self.files:
+            self.files.append(path)
+
+
+def parse_objects(ctx: Context, entries: list[dict]) -> list[Object]:
+    """All ``[[objects]]`` entries, arrays expanded, in fixture order (id = index + 1)."""
+    objects: list[Object] = []
+    for k, table in enumerate(entries):
+        objects.extend(parse_object(ctx, f"objects[{k}]", table, default_name=f"object{len(objects) + 1}"))
+    seen: dict[str, int] = {}
+    for i, obj in enumerate(objects):
+        if obj.name in seen:
+            ctx.ck.fail(f"objects[{i}].name", "a name not used by another object", obj.name,
+                        f"Object {seen[obj.name] + 1} already has this name; pick another one.")
+        seen[obj.name] = i
+    return objects
+
+
+def parse_object(ctx: Context, key: str, table: dict, default_name: str) -> list[Object]:
+    """One ``[[objects]]`` table -> one Object, or its copies when ``array`` is given."""
+    ck = ctx.ck
+    t = ck.table(key, table, OBJECT_KEYS)
+    name = ck.string(f"{key}.name", t.get("name", default_name))
+    group = ck.string(f"{key}.group", t.get("group", ""))
+    kind = ck.choice(f"{key}.mesh", ck.require(t, key, "mesh", "a mesh kind",
+                     'Add mesh = "sphere" (or another generator), "file", "triangles", "strip" or "fan".'),
+                     MESH_KINDS)
+    for name_, kinds in KIND_KEYS.items():
+        if name_ in t and kind not in kinds:
+            ck.fail(f"{key}.{name_}", f'no {name_} with mesh = "{kind}"', t[name_],
+                    f"Remove it; {name_} applies to mesh = {' | '.join(kinds)}.")
+    positions, indices, normals, uvs = build_mesh(ctx, key, t, kind)
+    position = ck.vector(f"{key}.position", t.get("position", [0.0, 0.0, 0.0]), 3)
+    orientation, quaternion = parse_rotation(ck, key, t)
+    scale = parse_scale(ck, f"{key}.scale", t.get("scale", 1.0))
+    material = parse_material(ctx, f"{key}.material", t.get("material", {}))
+    shading = ck.choice(f"{key}.shading", t.get("shading", "gouraud"), ("flat", "gouraud", "phong"))
+    cull = ck.choice(f"{key}.cull", t.get("cull", "back"), ("back", "front", "none"))
+    for arr in (positions, indices, normals, uvs):
+        if arr is not None:
+            arr.setflags(write=False)
+    obj = Object(name, positions, indices, normals, uvs, position, orientation, quaternion, scale,
+                 material, shading, cull, kind, group)
+    if "array" not in t:
+        return [obj]
+    count, spacing = parse_array(ck, f"{key}.array", t["array"])
+    return [replace(obj, name=f"{name}[{i},{j},{k}]", position=position + spacing * (i, j, k))
+            for k in range(count[2]) for j in range(count[1]) for i in range(count[0])]
+
+
+def parse_rotation(ck: Checker, key: str, t: dict) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """orientation = {heading, pitch, bank} (deg) or quaternion = [w, x, y, z] (normalised)."""
+    if "orientation" in t and "quaternion" in t:
+        ck.fail(f"{key}.quaternion", "either orientation or quaternion, not both", "both",
+                "Remove one of them.", described=True)
+    if "quaternion" in t:
+        q = ck.vector(f"{key}.quaternion", t["quaternion"], 4)
+        norm = float(np.linalg.norm(q))
+        if norm < 1e-12:
+            ck.fail(f"{key}.quaternion", "a non-zero quaternion [w, x, y, z]", t["quaternion"],
+                    "Use [1, 0, 0, 0] for no rotation.")
+        return None, q / norm
+    return parse_orientation(ck, f"{key}.orientation", t.get("orientation", {})), None
+
+
+def parse_scale(ck: Checker, key: str, value) -> np.ndarray:
+    """A uniform number or [sx, sy, sz]; no zero (negative = mirror, which flips winding)."""
+    if isinstance(value, list):
+        scale = ck.vector(key, value, 3)
+    else:
+        scale = np.full(3, ck.number(key, value))
+    if np.any(np.abs(scale) < 1e-12):
+        ck.fail(key, "non-zero scale factors", value,
+                "A zero scale flattens the object; use a small value or remove the object.")
+    return scale
+
+
+def parse_array(ck: Checker, key: str, value) -> tuple[tuple[int, int, int], np.ndarray]:
+    """array = {count = [nx, ny, nz], spacing = [dx, dy, dz]}."""
+    t = ck.table(key, value, {"count", "spacing"})
+    raw = ck.require(t, key, "count", "a list of 3 integers >= 1", "Add count = [nx, ny, nz].")
+    if not isinstance(raw, list) or len(raw) != 3:
+        ck.fail(f"{key}.count", "a list of 3 integers >= 1", raw, "Write count = [nx, ny, nz].")
+    count = tuple(ck.integer(f"{key}.count[{i}]", c, lo=1) for i, c in enumerate(raw))
+    if count[0] * count[1] * count[2] > MAX_ARRAY_COPIES:
+        ck.fail(f"{key}.count", f"at most {MAX_ARRAY_COPIES} copies", raw, "Use fewer copies.")
+    spacing = ck.vector(f"{key}.spacing", ck.require(t, key, "spacing", "a list of 3 numbers",
+                                                     "Add spacing = [dx, dy, dz]."), 3)
+    return count, spacing
+
+
+def build_mesh(ctx: Context, key: str, t: dict, kind: str):
+    """Tessellate the object's mesh -> (positions, indices, normals | None, uvs | None)."""
+    ck = ctx.ck
+    if kind in INLINE_KINDS:
+        positions, indices, normals, uvs = inline_mesh(ck, key, t, kind)
+    elif kind == "file":
+        from impl.mesh.io import read_mesh
+
+        path = resolve_inside(ck, f"{key}.file", ck.require(t, key, "file", "a mesh file path",
+                              'Add file = "meshes/name.ply" (or .obj).'), ctx.base, ctx.root, (".ply", ".obj"))
+        ctx.use_file(path)
+        try:
+            mesh = read_mesh(path)
+        except (ValueError, OSError) as err:
+            ck.fail(f"{key}.file", "a readable OBJ or PLY triangle mesh", f'"{t["file"]}" ({err})',
+                    "Re-export the mesh as triangles.", described=True)
+        positions, indices, normals, uvs = mesh.positions, mesh.indices, mesh.normals, mesh.uvs
+    else:
+        mesh = generate(ck, key, kind, t.get("params", {}))
+        positions, indices, normals, uvs = mesh.positions, mesh.indices, mesh.normals, mesh.uvs
+    mode = ck.choice(f"{key}.normals", t.get("normals", "auto"), ("auto", "none", "average", "angle"))
+    if "vertex_normals" in t and mode in ("average", "angle"):
+        ck.fail(f"{key}.normals", '"auto" (keep vertex_normals) or "none"', mode,
+                "Remove vertex_normals or let normals recompute them, not both.")
+    if "weld" in t:
+        from impl.mesh.trimesh import TriMesh
+        from impl.mesh.weld import weld
+
+        tol = ck.number(f"{key}.weld", t["weld"], lo=0, fix="Use a welding distance >= 0, e.g. 1e-6.")
+        welded = weld(TriMesh(positions, indices, normals, uvs), tol)
+        positions, indices, normals, uvs = welded.positions, welded.indices, welded.normals, welded.uvs
+    if mode == "none":
+        normals = None
+    elif mode in ("average", "angle"):
+        from impl.mesh.normals import vertex_normals
+
+        normals = vertex_normals(positions, indices, weighting=mode)
+    as_array = lambda a, dt: None if a is None else np.ascontiguousarray(a, dtype=dt)  # noqa: E731
+    return (as_array(positions, np.float64), as_array(indices, np.int32),
+            as_array(normals, np.float64), as_array(uvs, np.float64))
+
+
+def inline_mesh(ck: Checker, key: str, t: dict, kind: str):
+    """mesh = "triangles" | "strip" | "fan" with inline vertices (strips/fans by impl.mesh.strips)."""
+    positions = ck.rows(f"{key}.vertices", ck.require(t, key, "vertices", "a list of [x, y, z] rows",
+                        "Add vertices = [[x, y, z], ...]."), 3, min_rows=3)
+    n = len(positions)
+    raw = ck.require(t, key, "indices", "vertex indices", "Add indices = [...] (0-based).")
+    if kind == "triangles":
+        indices = ck.rows(f"{key}.indices", raw, 3, integer=True)
+    else:
+        indices = ck.index_list(f"{key}.indices", raw, min_len=3)
+    if indices.min() < 0 or indices.max() >= n:
+        ck.fail(f"{key}.indices", f"0-based indices in [0, {n - 1}]", raw,
+                f"There are {n} vertices; fix the out-of-range index.")
+    if kind != "triangles":
+        from impl.mesh.strips import fan_to_triangles, strip_to_triangles
+
+        indices = (strip_to_triangles if kind == "strip" else fan_to_triangles)(indices.astype(np.int32))
+    uvs = normals = None
+    if "uvs" in t:
+        uvs = ck.rows(f"{key}.uvs", t["uvs"], 2, min_rows=n)
+        if len(uvs) != n:
+            ck.fail(f"{key}.uvs", f"{n} rows, one per vertex", t["uvs"], "Give one [u, v] per vertex.")
+    if "vertex_normals" in t:
+        normals = ck.rows(f"{key}.vertex_normals", t["vertex_normals"], 3, min_rows=n)
+        lengths = np.linalg.norm(normals, axis=1) if len(normals) == n else None
+        if lengths is None or np.any(lengths < 1e-12):
+            ck.fail(f"{key}.vertex_normals", f"{n} non-zero [x, y, z] rows, one per vertex",
+                    t["vertex_normals"], "Give one non-zero normal per vertex.")
+        normals = normals / lengths[:, None]
+    return positions, indices, normals, uvs
+
+
+def generate(ck: Checker, key: str, kind: str, params):
+    """Call the impl.mesh generator ``kind`` with the fixture's ``params`` (keyword arguments)."""
+    from impl.mesh.generators import GENERATORS
+
+    gen = GENERATORS[kind]
+    t = ck.table(f"{key}.params", params, inspect.signature(gen).parameters)
+    kwargs = {k: tuple(v) if isinstance(v, list) else v for k, v in t.items()}
+    try:
+        return gen(**kwargs)
+    except (ValueError, TypeError) as err:
+        ck.fail(f"{key}.params", f"valid arguments of the {kind} generator", params,
+                f"The generator said: {err}")
+
+
+def parse_material(ctx: Context, key: str, value) -> Material:
+    """[objects.material]: m_diff, m_spec, m_gls (15.4), texture (15.6), opacity, alpha test."""
+    ck = ctx.ck
+    t = ck.table(key, value, MATERIAL_KEYS)
+    diffuse = ck.color(f"{key}.diffuse", t.get("diffuse", [1.0, 1.0, 1.0]))
+    specular = ck.color(f"{key}.specular", t.get("specular", [0.0, 0.0, 0.0]))
+    shininess = ck.number(f"{key}.shininess", t.get("shininess", 1.0), lo=0,
+                          fix="Use a glossiness exponent m_gls >= 0.")
+    opacity = ck.number(f"{key}.opacity", t.get("opacity", 1.0), lo=0, hi=1, lo_open=True,
+                        fix="Use an opacity in (0, 1]; remove the object to make it invisible.")
+    alpha_cutoff = ck.number(f"{key}.alpha_cutoff", t.get("alpha_cutoff", 0.0), lo=0, hi=1)
+    texture = None
+    if "texture" in t:
+        filt = ck.choice(f"{key}.texture_filter", t.get("texture_filter", "bilinear"), ("bilinear", "nearest"))
+        wrap = ck.choice(f"{key}.texture_wrap", t.get("texture_wrap", "repeat"), ("repeat", "clamp", "mirror"))
+        path, texels = load_texture(ctx, f"{key}.texture", t["texture"])
+        texture = Texture(path, texels, filt, wrap)
+    else:
+        for name in ("texture_filter", "texture_wrap"):
+            if name in t:
+                ck.fail(f"{key}.{name}", f"no {name} without a texture", t[name],
+                        'Add texture = "builtin:checker" (or a file) or remove it.')
+    return Material(diffuse, specular, shininess, texture, opacity, alpha_cutoff)
+
+
+def load_texture(ctx: Context, key: str, value) -> tuple[Path, np.ndarray]:
+    """texture = "builtin:<name>" | "textures/x.png" -> (path, read-only float32 texels)."""
+    ck = ctx.ck
+    source = ck.string(key, value)
+    if source.startswith("builtin:"):
+        name = source.removeprefix("builtin:")
+        ck.choice(key, source, [f"builtin:{n}" for n in BUILTINS])
+        path = Path(source)
+        if name not in ctx.builtins:
+            ctx.builtins.append(name)
+    else:
+        path = resolve_inside(ck, key, source, ctx.base, ctx.root, (".png", ".exr", ".tif", ".tiff"))
+        ctx.use_file(path)
+    if source not in ctx.textures:
+        try:
+            texels = builtin(name) if source.startswith("builtin:") else read_texture(path)
+        except (ValueError, OSError) as err:
+            ck.fail(key, "a readable image", f'"{source}" ({err})', "Re-save it as 8-bit PNG.",
+                    described=True)
+        texels.setflags(write=False)
+        ctx.textures[source] = texels
+    return path, ctx.textures[source]

@@ -1,0 +1,106 @@
+"""Texture images for fixtures (15.6): built-in test patterns generated in code and image
+files read raw with OpenImageIO.
+
+All texels are linear float32 ``(H, W, C)``, C = 3 or 4 (alpha last), row 0 = v = 0 = the top.
+Built-ins are deterministic; :data:`BUILTIN_VERSION` enters ``Scene.sha256`` so that a change
+of a pattern makes the goldens that use it stale.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+BUILTIN_VERSION = "1"
+
+# Quadrant colours of builtin:quadrants, as seen on the texture (top-left origin).
+QUADRANT_COLORS = {
+    "top_left": (0.9, 0.1, 0.1),      # red
+    "top_right": (0.1, 0.8, 0.1),     # green
+    "bottom_left": (0.1, 0.2, 0.9),   # blue
+    "bottom_right": (0.9, 0.9, 0.1),  # yellow
+}
+MARKER_COLOR = (1.0, 1.0, 1.0)        # white square in the top-left quadrant, off its centre
+
+
+def quadrants(size: int = 64) -> np.ndarray:
+    """Four coloured quadrants (red TL, green TR, blue BL, yellow BR) and a white square
+    marker inside the top-left quadrant touching neither its centre nor its diagonal
+    (rows [size/16, 3size/16), columns [size/16, 5size/16)), so that a mirror in u, a flip in v
+    and a transpose (u <-> v swap) all move it visibly."""
+    h = size // 2
+    img = np.empty((size, size, 3), np.float32)
+    img[:h, :h] = QUADRANT_COLORS["top_left"]
+    img[:h, h:] = QUADRANT_COLORS["top_right"]
+    img[h:, :h] = QUADRANT_COLORS["bottom_left"]
+    img[h:, h:] = QUADRANT_COLORS["bottom_right"]
+    s = size // 16
+    img[s:3 * s, s:5 * s] = MARKER_COLOR
+    return img
+
+
+def checker(size: int = 64, cells: int = 8) -> np.ndarray:
+    """A ``cells`` x ``cells`` checkerboard, light (0.9) where (row + column) is even, dark (0.1)."""
+    idx = np.arange(size) * cells // size
+    light = (idx[:, None] + idx[None, :]) % 2 == 0
+    return np.repeat(np.where(light, 0.9, 0.1).astype(np.float32)[..., None], 3, axis=2)
+
+
+def uvgrid(size: int = 64, lines: int = 8) -> np.ndarray:
+    """red = u and green = v at each texel centre, blue 0.2, with white lines on every
+    ``size/lines``-th texel row and column: reads uv directly off an image."""
+    c = (np.arange(size, dtype=np.float32) + 0.5) / size
+    img = np.empty((size, size, 3), np.float32)
+    img[..., 0] = c[None, :]
+    img[..., 1] = c[:, None]
+    img[..., 2] = 0.2
+    on_line = np.arange(size) % (size // lines) == 0
+    img[on_line, :] = 1.0
+    img[:, on_line] = 1.0
+    return img
+
+
+def cutout(size: int = 64, cells: int = 4) -> np.ndarray:
+    """RGBA: an orange checkerboard whose dark cells are almost transparent (alpha 0.1) and
+    light cells opaque (alpha 1): the alpha test (alpha_cutoff) punches holes in it."""
+    idx = np.arange(size) * cells // size
+    light = (idx[:, None] + idx[None, :]) % 2 == 0
+    img = np.empty((size, size, 4), np.float32)
+    img[..., :3] = (1.0, 0.55, 0.1)
+    img[..., 3] = np.where(light, 1.0, 0.1)
+    return img
+
+
+BUILTINS = {"quadrants": quadrants, "checker": checker, "uvgrid": uvgrid, "cutout": cutout}
+
+
+def builtin(name: str) -> np.ndarray:
+    """The built-in texture ``name`` (a key of :data:`BUILTINS`)."""
+    return BUILTINS[name]()
+
+
+def read_texture(path: Path) -> np.ndarray:
+    """Read an image file raw (no sRGB decoding): 8-bit -> byte/255, 16-bit -> value/65535,
+    float kept. Grey becomes RGB, grey+alpha becomes RGBA. Returns float32 (H, W, 3|4)."""
+    import OpenImageIO as oiio
+
+    inp = oiio.ImageInput.open(str(path))
+    if inp is None:
+        raise ValueError(f"cannot read image {path}: {oiio.geterror()}")
+    try:
+        spec = inp.spec()
+        base = str(spec.format)
+        fmt, scale = {"uint8": ("uint8", 255.0), "uint16": ("uint16", 65535.0)}.get(base, ("float", 1.0))
+        data = inp.read_image(0, 0, 0, spec.nchannels, fmt)
+    finally:
+        inp.close()
+    if data is None:
+        raise ValueError(f"cannot read image {path}: {oiio.geterror()}")
+    texels = (np.asarray(data, np.float64) / scale).astype(np.float32).reshape(
+        spec.height, spec.width, spec.nchannels)
+    if spec.nchannels in (1, 2):
+        grey = np.repeat(texels[..., :1], 3, axis=2)
+        texels = grey if spec.nchannels == 1 else np.concatenate([grey, texels[..., 1:]], axis=2)
+    elif spec.nchannels > 4:
+        texels = texels[..., :4]
+    return np.ascontiguousarray(texels)
