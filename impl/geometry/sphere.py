@@ -1,0 +1,59 @@
+"""Spheres and circles, 12.3: measures (eq. 12.8-12.10), containment (eq. 12.6), bounding spheres."""
+
+import numpy as np
+
+from ._arrays import as_float, as_point_list, as_vectors, dot
+
+__all__ = [
+    "diameter",
+    "circumference",
+    "circle_area",
+    "sphere_surface_area",
+    "sphere_volume",
+    "sphere_contains",
+    "bounding_sphere",
+]
+
+
+def diameter(radius):
+    """Eq. 12.8: ``D = 2r``."""
+    return 2.0 * as_float("radius", radius)
+
+
+def circumference(radius):
+    """Eq. 12.8: ``C = 2πr = πD``."""
+    return 2.0 * np.pi * as_float("radius", radius)
+
+
+def circle_area(radius):
+    """Eq. 12.9: ``A = πr²``."""
+    return np.pi * as_float("radius", radius) ** 2
+
+
+def sphere_surface_area(radius):
+    """Eq. 12.10: ``S = 4πr²``."""
+    return 4.0 * np.pi * as_float("radius", radius) ** 2
+
+
+def sphere_volume(radius):
+    """Eq. 12.10: ``V = (4/3)πr³``."""
+    return 4.0 / 3.0 * np.pi * as_float("radius", radius) ** 3
+
+
+def sphere_contains(center, radius, p):
+    """Eq. 12.6 with ``<=``: is ``p`` inside the solid ball (or disc) ``|p - c| <= r``?
+
+    Works in 2D and 3D; the boundary counts as inside.
+    """
+    center, p = as_float("center", center), as_float("p", p)
+    e = p - center
+    return dot(e, e) <= as_float("radius", radius) ** 2
+
+
+def bounding_sphere(points):
+    """A bounding sphere of points (..., N, D): the centre of their AABB and the largest
+    distance from it (12.4.3; not the minimal sphere, which the book leaves to refs [4], [16])."""
+    points = as_point_list("points", points)
+    center = 0.5 * (points.min(axis=-2) + points.max(axis=-2))
+    radius = np.sqrt(np.max(dot(points - center[..., None, :], points - center[..., None, :]), axis=-1))
+    return center, radius
