@@ -1,0 +1,181 @@
+"""The standard local lighting model (15.4) and fog (15.4.9), compiled.
+
+``lighting`` returns the split of eq. 15.16-15.17 at one surface point:
+``v_diff = g_amb + sum_j i_j cone_j max(n.l_j, 0) s_j,diff`` and
+``v_spec = sum_j i_j cone_j spec_j s_j,spec`` so that the lit colour is
+``c = v_diff (*) m_diff + v_spec (*) m_spec`` (eq. 15.18), which equals eq. 15.14 exactly with
+m_amb = m_diff. Specular is Blinn ``max(n.h, 0)^m_gls`` (eq. 15.9-15.10) or Phong
+``max(v.r, 0)^m_gls`` with ``r = 2(n.l)n - l`` (eq. 15.8), and 0 where n.l <= 0. Attenuation
+(15.4.7) is linear between d_min and d_max, inverse-square or none, for point and spot lights;
+directional lights never attenuate; the spot cone factor is linear in angle from the hotspot to
+the falloff. Fog (eq. 15.15) blends ``c + f (g_fog - c)``.
+
+Lights are packed as rows of ``LIGHT_COLUMNS`` floats, the frame's constants as ``FRAME_*``
+indices into one float64 vector, so all kernels share one signature.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+LIGHT_TYPES = {"directional": 0, "point": 1, "spot": 2}
+ATTENUATION_MODELS = {"none": 0, "linear": 1, "inverse_square": 2}
+# light row: type, color(3), specular(3), position(3), direction(3), atten model, d_min, d_max,
+#            hotspot (rad), falloff (rad)
+LIGHT_COLUMNS = 18
+# frame vector: eye(3) forward(3) ambient(3) fog colour(3) fog d_min, d_max, fog mode
+# (0 off, 1 radial, 2 depth), specular model (0 blinn, 1 phong), ambient/diffuse/specular term
+# switches, clamp
+F_EYE, F_FWD, F_AMB, F_FOG, F_FOG_MIN, F_FOG_MAX, F_FOG_MODE = 0, 3, 6, 9, 12, 13, 14
+F_SPEC_MODEL, F_AMB_ON, F_DIFF_ON, F_SPEC_ON, F_CLAMP = 15, 16, 17, 18, 19
+FRAME_SIZE = 20
+
+
+def pack_lights(lights) -> np.ndarray:
+    """(L, LIGHT_COLUMNS) float64 rows for a sequence of scene ``Light`` objects."""
+    rows = np.zeros((max(len(lights), 0), LIGHT_COLUMNS))
+    for k, light in enumerate(lights):
+        row = rows[k]
+        row[0] = LIGHT_TYPES[light.type]
+        row[1:4], row[4:7] = light.color, light.specular
+        if light.position is not None:
+            row[7:10] = light.position
+        if light.direction is not None:
+            d = np.asarray(light.direction, dtype=np.float64)
+            row[10:13] = d / np.linalg.norm(d)
+        row[13] = ATTENUATION_MODELS[light.attenuation.model]
+        row[14], row[15] = light.attenuation.d_min, light.attenuation.d_max
+        row[16], row[17] = math.radians(light.hotspot), math.radians(light.falloff)
+    return rows
+
+
+def pack_frame(scene, eye, forward) -> np.ndarray:
+    """The frame constants vector (see ``F_*``) of a scene seen from ``eye`` along ``forward``."""
+    f = np.zeros(FRAME_SIZE)
+    f[F_EYE:F_EYE + 3], f[F_FWD:F_FWD + 3] = eye, forward
+    f[F_AMB:F_AMB + 3] = scene.ambient
+    if scene.fog is not None:
+        f[F_FOG:F_FOG + 3] = scene.fog.color
+        f[F_FOG_MIN], f[F_FOG_MAX] = scene.fog.d_min, scene.fog.d_max
+        f[F_FOG_MODE] = 1 if scene.fog.distance == "radial" else 2
+    lit = scene.lighting
+    f[F_SPEC_MODEL] = 0 if lit.specular_model == "blinn" else 1
+    f[F_AMB_ON], f[F_DIFF_ON], f[F_SPEC_ON] = lit.ambient_term, lit.diffuse_term, lit.specular_term
+    f[F_CLAMP] = lit.clamp
+    return f
+
+
+@njit(cache=True)
+def linear_ramp(d, d_min, d_max):
+    """1 at d <= d_min, 0 at d >= d_max, linear between (15.4.7 attenuation)."""
+    if d <= d_min:
+        return 1.0
+    if d >= d_max:
+        return 0.0
+    return (d_max - d) / (d_max - d_min)
+
+
+@njit(cache=True)
+def fog_density(d, d_min, d_max):
+    """Eq. 15.15: 0 at d <= d_min, 1 at d >= d_max, linear between."""
+    return 1.0 - linear_ramp(d, d_min, d_max)
+
+
+@njit(cache=True)
+def spot_cone(cos_theta, hotspot, falloff):
+    """Cone factor of a spot light: 1 inside the hotspot angle, 0 beyond the falloff angle,
+    linear in the angle between (Mitsuba's spot emitter)."""
+    theta = math.acos(min(1.0, max(-1.0, cos_theta)))
+    if theta <= hotspot:
+        return 1.0
+    if theta >= falloff:
+        return 0.0
+    return (falloff - theta) / (falloff - hotspot)
+
+
+@njit(cache=True)
+def lighting(px, py, pz, nx, ny, nz, shininess, lights, frame, out_diff, out_spec):
+    """v_diff and v_spec (eq. 15.17) at world point p with unit normal n; see the module doc."""
+    for c in range(3):
+        out_diff[c] = frame[F_AMB + c] if frame[F_AMB_ON] != 0.0 else 0.0
+        out_spec[c] = 0.0
+    vx, vy, vz = frame[F_EYE] - px, frame[F_EYE + 1] - py, frame[F_EYE + 2] - pz
+    vlen = math.sqrt(vx * vx + vy * vy + vz * vz)
+    if vlen > 0.0:
+        vx, vy, vz = vx / vlen, vy / vlen, vz / vlen
+    for j in range(lights.shape[0]):
+        kind = lights[j, 0]
+        intensity = 1.0
+        if kind == 0.0:
+            lx, ly, lz = -lights[j, 10], -lights[j, 11], -lights[j, 12]
+        else:
+            lx, ly, lz = lights[j, 7] - px, lights[j, 8] - py, lights[j, 9] - pz
+            d = math.sqrt(lx * lx + ly * ly + lz * lz)
+            if d == 0.0:
+                continue
+            lx, ly, lz = lx / d, ly / d, lz / d
+            model = lights[j, 13]
+            if model == 1.0:
+                intensity = linear_ramp(d, lights[j, 14], lights[j, 15])
+            elif model == 2.0:
+                intensity = 1.0 / (d * d)
+            if kind == 2.0:  # angle between the spot axis and (p - light position) = -l
+                cos_t = -(lx * lights[j, 10] + ly * lights[j, 11] + lz * lights[j, 12])
+                intensity *= spot_cone(cos_t, lights[j, 16], lights[j, 17])
+        ndotl = nx * lx + ny * ly + nz * lz
+        if intensity == 0.0 or ndotl <= 0.0:
+            continue
+        if frame[F_DIFF_ON] != 0.0:
+            for c in range(3):
+                out_diff[c] += intensity * ndotl * lights[j, 1 + c]
+        if frame[F_SPEC_ON] != 0.0:
+            if frame[F_SPEC_MODEL] == 0.0:
+                hx, hy, hz = vx + lx, vy + ly, vz + lz
+                hlen = math.sqrt(hx * hx + hy * hy + hz * hz)
+                base = (nx * hx + ny * hy + nz * hz) / hlen if hlen > 0.0 else 0.0
+            else:
+                rx, ry, rz = 2.0 * ndotl * nx - lx, 2.0 * ndotl * ny - ly, 2.0 * ndotl * nz - lz
+                base = vx * rx + vy * ry + vz * rz
+            spec = max(base, 0.0) ** shininess
+            for c in range(3):
+                out_spec[c] += intensity * spec * lights[j, 4 + c]
+
+
+@njit(cache=True)
+def fog_at(px, py, pz, frame):
+    """Fog density f at world point p (0 when fog is off): radial |p - eye| or camera z."""
+    mode = frame[F_FOG_MODE]
+    if mode == 0.0:
+        return 0.0
+    dx, dy, dz = px - frame[F_EYE], py - frame[F_EYE + 1], pz - frame[F_EYE + 2]
+    if mode == 1.0:
+        d = math.sqrt(dx * dx + dy * dy + dz * dz)
+    else:
+        d = dx * frame[F_FWD] + dy * frame[F_FWD + 1] + dz * frame[F_FWD + 2]
+    return fog_density(d, frame[F_FOG_MIN], frame[F_FOG_MAX])
+
+
+@njit(cache=True)
+def light_points(points, normals, shininess, lights, frame, out_diff, out_spec, out_fog):
+    """v_diff, v_spec and fog density at many points (Gouraud vertices, flat-shaded centroids)."""
+    d = np.empty(3)
+    s = np.empty(3)
+    for k in range(points.shape[0]):
+        lighting(points[k, 0], points[k, 1], points[k, 2], normals[k, 0], normals[k, 1],
+                 normals[k, 2], shininess[k], lights, frame, d, s)
+        out_diff[k, :] = d
+        out_spec[k, :] = s
+        out_fog[k] = fog_at(points[k, 0], points[k, 1], points[k, 2], frame)
+
+
+def shade_points(points, normals, shininess, lights, frame):
+    """(v_diff, v_spec, fog) arrays for (N,3) points and unit normals; see ``light_points``."""
+    points = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
+    normals = np.ascontiguousarray(normals, dtype=np.float64).reshape(-1, 3)
+    gls = np.ascontiguousarray(np.broadcast_to(np.asarray(shininess, np.float64), len(points)))
+    out_d, out_s, out_f = np.empty((len(points), 3)), np.empty((len(points), 3)), np.empty(len(points))
+    light_points(points, normals, gls, np.ascontiguousarray(lights, dtype=np.float64).reshape(-1, LIGHT_COLUMNS),
+                 np.asarray(frame, dtype=np.float64), out_d, out_s, out_f)
+    return out_d, out_s, out_f

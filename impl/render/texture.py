@@ -1,0 +1,96 @@
+"""Texture mapping (15.6): uv origin top-left (v = 0 is row 0), texel centres at
+((i + 0.5)/W, (j + 0.5)/H); nearest = texel (floor(u W), floor(v H)); bilinear at
+``uv * res - 0.5`` between the four nearest texel centres; wrap repeat / clamp / mirror applied to
+integer texel indices (as Mitsuba's bitmap texture). Texels are linear RGBA float32.
+
+All textures of a frame are packed into one flat RGBA array plus a table
+``info[t] = (offset, width, height, filter, wrap)`` so a single compiled kernel reads them all.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+FILTERS = {"nearest": 0, "bilinear": 1}
+WRAPS = {"repeat": 0, "clamp": 1, "mirror": 2}
+
+
+def pack_textures(textures) -> tuple[np.ndarray, np.ndarray]:
+    """(texels (N, 4) float32 RGBA, info (T, 5) int64) for a sequence of ``Texture`` objects;
+    3-channel texels get alpha 1. An empty sequence gives a 1-texel dummy table."""
+    chunks, info, offset = [], [], 0
+    for tex in textures:
+        t = np.asarray(tex.texels, dtype=np.float32)
+        if t.ndim != 3 or t.shape[2] not in (1, 3, 4) or t.shape[0] < 1 or t.shape[1] < 1:
+            raise ValueError(f"texture {tex.path}: expected (H, W, 1|3|4) texels, got {t.shape}")
+        if t.shape[2] == 1:
+            t = np.repeat(t, 3, axis=2)
+        if t.shape[2] == 3:
+            t = np.concatenate([t, np.ones(t.shape[:2] + (1,), np.float32)], axis=2)
+        chunks.append(t.reshape(-1, 4))
+        info.append((offset, t.shape[1], t.shape[0], FILTERS[tex.filter], WRAPS[tex.wrap]))
+        offset += t.shape[0] * t.shape[1]
+    if not chunks:
+        return np.zeros((1, 4), np.float32), np.zeros((1, 5), np.int64)
+    return np.concatenate(chunks), np.asarray(info, dtype=np.int64)
+
+
+@njit(cache=True)
+def wrap_index(i, size, wrap):
+    """Integer texel index i wrapped into [0, size): repeat, clamp or mirror."""
+    if wrap == 0:
+        return i % size
+    if wrap == 1:
+        return min(max(i, 0), size - 1)
+    m = i % (2 * size)
+    return 2 * size - 1 - m if m >= size else m
+
+
+@njit(cache=True)
+def sample_rgba(texels, info, tex, u, v, out):
+    """Write the RGBA of texture ``tex`` at (u, v) into ``out`` (4,). Non-finite or absurdly
+    large uv (beyond 1e12 texels) read as transparent black instead of overflowing."""
+    off, w, h, filt, wrap = info[tex, 0], info[tex, 1], info[tex, 2], info[tex, 3], info[tex, 4]
+    x, y = u * w, v * h
+    if not (abs(x) < 1e12 and abs(y) < 1e12):
+        for c in range(4):
+            out[c] = 0.0
+        return
+    if filt == 0:
+        i = wrap_index(np.int64(math.floor(x)), w, wrap)
+        j = wrap_index(np.int64(math.floor(y)), h, wrap)
+        for c in range(4):
+            out[c] = texels[off + j * w + i, c]
+        return
+    x -= 0.5
+    y -= 0.5
+    fx, fy = math.floor(x), math.floor(y)
+    tx, ty = x - fx, y - fy
+    i0 = wrap_index(np.int64(fx), w, wrap)
+    i1 = wrap_index(np.int64(fx) + 1, w, wrap)
+    j0 = wrap_index(np.int64(fy), h, wrap)
+    j1 = wrap_index(np.int64(fy) + 1, h, wrap)
+    for c in range(4):
+        top = (1.0 - tx) * texels[off + j0 * w + i0, c] + tx * texels[off + j0 * w + i1, c]
+        bottom = (1.0 - tx) * texels[off + j1 * w + i0, c] + tx * texels[off + j1 * w + i1, c]
+        out[c] = (1.0 - ty) * top + ty * bottom
+
+
+@njit(cache=True)
+def _sample_many(texels, info, uv, out):
+    px = np.empty(4)
+    for k in range(uv.shape[0]):
+        sample_rgba(texels, info, 0, uv[k, 0], uv[k, 1], px)
+        out[k, :] = px
+
+
+def sample_texture(texture, uv) -> np.ndarray:
+    """RGBA (..., 4) float64 of one ``Texture`` at uv (..., 2), as the renderer samples it."""
+    texels, info = pack_textures([texture])
+    uv = np.asarray(uv, dtype=np.float64)
+    flat = np.ascontiguousarray(uv.reshape(-1, 2))
+    out = np.empty((len(flat), 4))
+    _sample_many(texels, info, flat, out)
+    return out.reshape(uv.shape[:-1] + (4,))
