@@ -1,0 +1,407 @@
+"""pytest plugin: every scene fixture becomes one golden test per pass, and the session ends
+with an HTML report (``reports/``), also when tests fail, also under pytest-xdist.
+
+Registered by ``tests/conftest.py`` (``pytest_plugins = ["reference.harness.plugin"]``).
+
+* Collection: each ``<scenes dir>/NAME.toml`` yields ``test_golden[NAME-gbuffer]``,
+  ``test_golden[NAME-book]`` and, where the fixture has ``[pbr]``, ``test_golden[NAME-pbr]``
+  (or the passes its ``[compare].passes`` lists); ``-k NAME`` selects scenes, ``-k book`` passes.
+* Each worker loads and renders a scene once (a small LRU cache; a scene's passes are adjacent
+  in the collection, so xdist's chunks keep them on one worker), reads its golden once.
+* Statuses: pass, fail, missing (no golden: fails and prints ``python -m reference render NAME``),
+  stale (scene sha256 differs from meta.json's: fails with its own status), error (the scene
+  does not load or impl raises). A session whose collection covered the scenes folder but that
+  found no fixture, or whose golden tests produced no comparison record, fails. Deselecting
+  every golden test on purpose (``-k``, or running only ``tests/chapters``) does not fail; the
+  terminal summary says that nothing was compared.
+* xdist: every worker writes ``<report dir>/.parts/<worker>-<id>.json``; the controller merges
+  them into ONE report at session end.
+"""
+from __future__ import annotations
+
+import importlib
+import json
+import math
+import os
+import time
+import tomllib
+import uuid
+from collections import OrderedDict
+from pathlib import Path
+
+import pytest
+
+from . import options, report
+from .compare import compare_pass
+
+RENDER_CACHE_SIZE = 4
+
+
+class GoldenFailure(AssertionError):
+    """A golden test that did not pass; its message is the whole story (no traceback)."""
+
+
+def pytest_addoption(parser):
+    group = parser.getgroup("golden", "golden-image harness (reference.harness)")
+    group.addoption("--scenes-dir", default=None, help="scene fixtures folder (ini harness_scenes_dir)")
+    group.addoption("--golden-dir", default=None, help="goldens folder (ini harness_golden_dir)")
+    group.addoption("--report-dir", default=None, help="HTML report folder (ini harness_report_dir)")
+    parser.addini("harness_scenes_dir", "scene fixtures folder", default="tests/scenes")
+    parser.addini("harness_golden_dir", "goldens folder", default="golden")
+    parser.addini("harness_report_dir", "report folder", default="reports")
+    parser.addini("harness_scene_loader", "module:function loading a fixture",
+                  default="impl.scene:load_scene")
+    parser.addini("harness_renderer", "module:function rendering a Scene (contract E)",
+                  default="impl.render:render")
+    parser.addini("harness_golden_reader", "module:function reading a golden (contract F)",
+                  default="reference.goldens:read_golden")
+
+
+def pytest_configure(config):
+    harness = Harness(config)
+    config.pluginmanager.register(harness, "golden-harness")
+    if config.pluginmanager.hasplugin("xdist"):
+        config.pluginmanager.register(XdistMerge(harness), "golden-harness-xdist")
+
+
+@pytest.fixture
+def golden_report_dir(request) -> Path:
+    """The report folder of this session (where the browser check drops its screenshot)."""
+    return request.config.pluginmanager.get_plugin("golden-harness").report_dir
+
+
+def _load_callable(spec: str):
+    module, _, attr = spec.partition(":")
+    if not attr:
+        raise pytest.UsageError(f"harness option: expected 'module:function', got {spec!r}")
+    return getattr(importlib.import_module(module), attr)
+
+
+class XdistMerge:
+    """Controller side of the xdist merge: learns each worker's part file."""
+
+    def __init__(self, harness):
+        self.harness = harness
+
+    def pytest_testnodedown(self, node, error):
+        part = getattr(node, "workeroutput", {}).get("harness_part")
+        if part:
+            self.harness.part_files.append(Path(part))
+        self.harness.workers += 1
+
+
+class Harness:
+    def __init__(self, config):
+        self.config = config
+        root = config.rootpath
+
+        def path(opt, ini):
+            value = config.getoption(opt) or config.getini(ini)
+            p = Path(value)
+            return (p if p.is_absolute() else root / p).resolve()
+
+        self.scenes_dir = path("scenes_dir", "harness_scenes_dir")
+        self.golden_dir = path("golden_dir", "harness_golden_dir")
+        self.report_dir = path("report_dir", "harness_report_dir")
+        self.is_worker = hasattr(config, "workerinput")
+        self.worker_id = config.workerinput["workerid"] if self.is_worker else "main"
+        self.records: dict[tuple[str, str], dict] = {}
+        self.scene_facts: dict[str, dict] = {}
+        self.timings = {k: 0.0 for k in ("scene loading", "impl renders", "golden reading",
+                                         "comparisons", "report images")}
+        self.renders: OrderedDict = OrderedDict()
+        self.scenes: dict[Path, object] = {}
+        self.goldens: dict[str, object] = {}
+        self.tests: dict[str, dict] = {}
+        self.golden_nodeids: set[str] = set()
+        self.part_files: list[Path] = []
+        self.workers = 0
+        self.t_start = time.perf_counter()
+        self.notes: list[str] = []
+        self.index_path: Path | None = None
+
+    # ------------------------------------------------------------------ collection
+    def pytest_report_header(self, config):
+        return [f"golden harness: scenes {self.scenes_dir}, goldens {self.golden_dir}, "
+                f"report {self.report_dir}/index.html"]
+
+    def pytest_collect_file(self, file_path, parent):
+        if file_path.suffix == ".toml" and file_path.parent.resolve() == self.scenes_dir:
+            return SceneFile.from_parent(parent, path=file_path)
+        return None
+
+    # ------------------------------------------------------------------ services (cached)
+    def load_scene(self, path: Path):
+        if path not in self.scenes:
+            t = time.perf_counter()
+            loader = _load_callable(self.config.getini("harness_scene_loader"))
+            try:
+                self.scenes[path] = loader(path, root=self.scenes_dir)
+            finally:
+                self.timings["scene loading"] += time.perf_counter() - t
+        return self.scenes[path]
+
+    def render(self, scene):
+        key = str(scene.path)
+        if key in self.renders:
+            self.renders.move_to_end(key)
+            return self.renders[key], 0.0
+        t = time.perf_counter()
+        result = _load_callable(self.config.getini("harness_renderer"))(scene)
+        dt = time.perf_counter() - t
+        self.timings["impl renders"] += dt
+        self.renders[key] = result
+        while len(self.renders) > RENDER_CACHE_SIZE:
+            self.renders.popitem(last=False)
+        return result, dt
+
+    def golden(self, name: str):
+        if name not in self.goldens:
+            t = time.perf_counter()
+            reader = _load_callable(self.config.getini("harness_golden_reader"))
+            self.goldens[name] = reader(name, root=self.golden_dir)
+            self.timings["golden reading"] += time.perf_counter() - t
+            while len(self.goldens) > RENDER_CACHE_SIZE:
+                self.goldens.pop(next(iter(self.goldens)))
+        return self.goldens[name]
+
+    # ------------------------------------------------------------------ one golden test
+    def run_item(self, item: "GoldenItem") -> None:
+        name, pass_name = item.scene_name, item.pass_name
+        rel = os.path.relpath(item.path, self.config.rootpath)
+        record = {"scene": name, "pass": pass_name, "nodeid": item.nodeid, "fixture": rel,
+                  "chapter": item.raw.get("scene", {}).get("chapter", ""), "status": "error",
+                  "message": "", "metrics": {}, "gates": [], "params": {}, "overrides": {},
+                  "images": {}, "near_threshold": False, "worker": self.worker_id, "timings": {}}
+        self.records[(name, pass_name)] = record
+        facts = self.scene_facts.setdefault(name, {
+            "fixture": rel, "fixture_text": item.text, "chapter": record["chapter"],
+            "description": item.raw.get("scene", {}).get("description", ""),
+            "disabled": item.disabled, "golden_meta": None, "sha256": ""})
+        try:
+            if item.setup_error is not None:
+                raise item.setup_error
+            scene = self.load_scene(item.path)
+            facts["sha256"] = scene.sha256
+            policy = options.resolve(scene.compare, pass_name, rel)
+            record["params"], record["overrides"] = policy.params, policy.overrides
+            golden = self.golden(name)
+            facts["golden_meta"] = dict(golden.meta) if golden.exists else None
+            missing = self._missing(golden, pass_name)
+            if missing:
+                record["status"] = "missing"
+                record["message"] = (f"{name} [{pass_name}]: MISSING golden ({missing}).\n"
+                                     f"  Render it with:  python -m reference render {name}")
+                raise GoldenFailure(record["message"])
+            impl, dt = self.render(scene)
+            record["timings"]["render"] = dt
+            t = time.perf_counter()
+            comp = compare_pass(pass_name, policy, impl, golden, ssaa=scene.image.ssaa,
+                                spp=golden.meta.get("spp"))
+            record["timings"]["compare"] = time.perf_counter() - t
+            self.timings["comparisons"] += record["timings"]["compare"]
+            record.update(metrics=comp.metrics, gates=comp.gates, status=comp.status,
+                          near_threshold=comp.near_threshold)
+            t = time.perf_counter()
+            record["images"], record["diff_scale"] = report.write_comparison_images(
+                comp, self.report_dir, name, pass_name)
+            self.timings["report images"] += time.perf_counter() - t
+            page = self.report_dir / "scenes" / f"{name}.html#{pass_name}"
+            stale_hash = golden.meta.get("scene_sha256")
+            if stale_hash != scene.sha256:
+                record["status"] = "stale"
+                verdict = "would pass" if comp.status == "pass" else "would fail: " + "; ".join(comp.failure_lines())
+                record["message"] = (
+                    f"{name} [{pass_name}]: STALE golden: the scene's sha256 {scene.sha256[:12]} differs "
+                    f"from {golden.path}/meta.json's {str(stale_hash)[:12]}: the fixture or a mesh/texture "
+                    f"it references changed after the golden was rendered.\n"
+                    f"  A stale golden is not a regression verdict: the picture may have changed on purpose.\n"
+                    f"  If the change was intended: python -m reference render {name}   (all: --stale)\n"
+                    f"  A regression is a FAIL against a fresh golden. Against this stale one it {verdict}.\n"
+                    f"  report: {page}")
+                raise GoldenFailure(record["message"])
+            if comp.status != "pass":
+                record["message"] = (f"{name} [{pass_name}]: FAIL against its golden\n  "
+                                     + "\n  ".join(comp.failure_lines()) + f"\n  report: {page}")
+                raise GoldenFailure(record["message"])
+        except GoldenFailure:
+            raise
+        except Exception as exc:
+            record["status"] = "error"
+            record["message"] = f"{name} [{pass_name}]: ERROR {type(exc).__name__}: {exc}"
+            raise
+
+    @staticmethod
+    def _missing(golden, pass_name: str) -> str:
+        if not golden.exists:
+            return f"{golden.path}/meta.json not found"
+        need = {"gbuffer": ["gbuffer"], "book": ["book"], "pbr": ["pbr", "pbr_variance"]}[pass_name]
+        absent = [k for k in need if getattr(golden, k) is None]
+        return f"{golden.path}: no {', '.join(k + '.exr' for k in absent)}" if absent else ""
+
+    # ------------------------------------------------------------------ other tests' outcomes
+    def _is_golden_nodeid(self, nodeid: str) -> bool:
+        path = Path(nodeid.split("::", 1)[0])
+        return path.suffix == ".toml" and (self.config.rootpath / path).parent.resolve() == self.scenes_dir
+
+    def pytest_runtest_logreport(self, report):
+        if self.is_worker:
+            return
+        if self._is_golden_nodeid(report.nodeid):
+            self.golden_nodeids.add(report.nodeid)
+            return
+        t = self.tests.setdefault(report.nodeid, {"nodeid": report.nodeid, "outcome": "passed",
+                                                  "duration": 0.0, "message": ""})
+        t["duration"] += report.duration
+        if report.when == "call" or report.outcome != "passed":
+            if report.outcome == "skipped" and t["outcome"] == "passed":
+                t["outcome"] = "skipped"
+            elif report.outcome == "failed":
+                t["outcome"] = "failed" if report.when == "call" else "error"
+                t["message"] = report.longreprtext[-2000:]
+
+    # ------------------------------------------------------------------ session end
+    @pytest.hookimpl(tryfirst=True)
+    def pytest_sessionstart(self, session):
+        if not self.is_worker and not self.config.option.collectonly:
+            report.clear(self.report_dir)
+
+    def _part(self) -> dict:
+        return {"worker": self.worker_id, "records": list(self.records.values()),
+                "scenes": self.scene_facts, "timings": self.timings}
+
+    def pytest_sessionfinish(self, session, exitstatus):
+        if self.config.option.collectonly:
+            return
+        if self.is_worker:
+            folder = self.report_dir / ".parts"
+            folder.mkdir(parents=True, exist_ok=True)
+            part = folder / f"{self.worker_id}-{uuid.uuid4().hex[:8]}.json"
+            part.write_text(json.dumps(report.json_safe(self._part())))
+            self.config.workeroutput["harness_part"] = str(part)
+            return
+        parts = [self._part()] + [json.loads(p.read_text()) for p in self.part_files if p.is_file()]
+        records, scenes = [], {}
+        timings = {k: 0.0 for k in self.timings}
+        for part in parts:
+            records += part["records"]
+            for name, facts in part["scenes"].items():
+                if not scenes.get(name, {}).get("sha256"):
+                    scenes[name] = facts
+            for k, v in part["timings"].items():
+                timings[k] = timings.get(k, 0.0) + v
+        failed = self._emptiness(records)
+        timings["numeric tests (sum of durations)"] = sum(t["duration"] for t in self.tests.values())
+        timings["session wall"] = time.perf_counter() - self.t_start
+        info = {"finished": time.strftime("%Y-%m-%d %H:%M:%S"), "workers": max(self.workers, 1),
+                "timings": timings, "notes": self.notes,
+                "empty_reason": " ".join(self.notes)}
+        t = time.perf_counter()
+        self.index_path = report.write_report(self.report_dir, records, list(self.tests.values()),
+                                              info, scenes)
+        timings["report pages"] = time.perf_counter() - t
+        self.records_merged = records
+        self.timings_merged = timings
+        if failed and session.exitstatus in (pytest.ExitCode.OK, pytest.ExitCode.NO_TESTS_COLLECTED):
+            session.exitstatus = pytest.ExitCode.TESTS_FAILED
+
+    def _scenes_in_collection(self) -> bool:
+        invocation = self.config.invocation_params.dir
+        for arg in self.config.args:
+            p = (invocation / arg.split("::", 1)[0]).resolve()
+            if p == self.scenes_dir or p.parent == self.scenes_dir or self.scenes_dir.is_relative_to(p):
+                return True
+        return False
+
+    def _emptiness(self, records) -> bool:
+        """Decide whether "nothing was compared" fails the session (see the module docstring)."""
+        if not self._scenes_in_collection():
+            self.notes.append("Golden comparisons were not collected (the scenes folder is not "
+                              "among this run's paths).")
+            return False
+        fixtures = sorted(self.scenes_dir.glob("*.toml")) if self.scenes_dir.is_dir() else []
+        if not fixtures:
+            self.notes.append(f"FAILED: no scene fixture (*.toml) in {self.scenes_dir}: nothing "
+                              f"was compared. Add fixtures or point --scenes-dir at them.")
+            return True
+        if not self.golden_nodeids:
+            self.notes.append(f"Nothing was compared: all golden tests of the {len(fixtures)} "
+                              f"fixtures were deselected (-k/-m/--deselect) on purpose.")
+            return False
+        if not records:
+            self.notes.append(f"FAILED: {len(self.golden_nodeids)} golden tests ran but no "
+                              f"comparison record reached the controller (a worker crashed?).")
+            return True
+        if len(records) < len(self.golden_nodeids):
+            self.notes.append(f"FAILED: {len(self.golden_nodeids)} golden tests ran but only "
+                              f"{len(records)} comparison records were merged.")
+            return True
+        return False
+
+    def pytest_terminal_summary(self, terminalreporter):
+        if self.is_worker or self.index_path is None:
+            return
+        tr = terminalreporter
+        tr.section("golden harness")
+        counts = {}
+        for r in self.records_merged:
+            counts[r["status"]] = counts.get(r["status"], 0) + 1
+        near = sum(1 for r in self.records_merged if r.get("near_threshold"))
+        tr.write_line("comparisons: " + (", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
+                                         or "none") + (f" (near threshold: {near})" if near else ""))
+        for note in self.notes:
+            tr.write_line(note)
+        tr.write_line("time split (s; summed over workers): " + ", ".join(
+            f"{k} {v:.2f}" for k, v in self.timings_merged.items() if not math.isnan(v)))
+        tr.write_line(f"report: {self.index_path}")
+
+
+class SceneFile(pytest.File):
+    """A scene fixture: one item per compared pass."""
+
+    def collect(self):
+        harness = self.config.pluginmanager.get_plugin("golden-harness")
+        text = self.path.read_text(encoding="utf-8", errors="replace")
+        error, raw = None, {}
+        try:
+            raw = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            error = ValueError(f"{self.path}: not valid TOML: {exc}")
+        passes, disabled = ["gbuffer", "book"], []
+        if error is None:
+            compare = raw.get("compare", {})
+            try:
+                passes = options.active_passes(compare, "pbr" in raw, str(self.path))
+                disabled = [p for p in options.PASSES if p not in passes and (p != "pbr" or "pbr" in raw)]
+            except options.CompareOptionsError as exc:
+                error = exc
+                passes = ["gbuffer", "book"] + (["pbr"] if "pbr" in raw else [])
+        xdist = self.config.pluginmanager.hasplugin("xdist")
+        for pass_name in passes:
+            item = GoldenItem.from_parent(self, name=f"test_golden[{self.path.stem}-{pass_name}]",
+                                          pass_name=pass_name, setup_error=error, raw=raw,
+                                          text=text, disabled=disabled, harness=harness)
+            if xdist:
+                item.add_marker(pytest.mark.xdist_group(self.path.stem))
+            yield item
+
+
+class GoldenItem(pytest.Item):
+    def __init__(self, *, pass_name, setup_error, raw, text, disabled, harness, **kw):
+        super().__init__(**kw)
+        self.pass_name, self.setup_error, self.raw = pass_name, setup_error, raw
+        self.text, self.disabled, self.harness = text, disabled, harness
+        self.scene_name = self.path.stem
+
+    def runtest(self):
+        self.harness.run_item(self)
+
+    def repr_failure(self, excinfo, style=None):
+        if isinstance(excinfo.value, (GoldenFailure, options.CompareOptionsError)):
+            return str(excinfo.value)
+        if isinstance(excinfo.value, ValueError) and type(excinfo.value).__name__ == "SceneError":
+            return f"{self.scene_name}: scene fixture error: {excinfo.value}"
+        return super().repr_failure(excinfo, style="short")
+
+    def reportinfo(self):
+        return self.path, None, f"golden {self.scene_name} [{self.pass_name}]"

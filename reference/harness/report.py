@@ -1,0 +1,206 @@
+"""The HTML reports of the golden harness (Jinja2, autoescaped, offline, no network assets).
+
+``reports/index.html``     every scene x pass: status, gates with threshold and headroom,
+                           the shared metrics, thumbnails; failures-only filter, sortable columns
+``reports/scenes/N.html``  per scene: impl | golden | flicker | signed diff | SSIM | FLIP | pass maps,
+                           gates and every metric, golden provenance, the fixture text
+``reports/chapters.html``  the numerical suites (tests/chapters/test_chNN_*) per chapter
+``reports/results.json``   every record with every metric, for tools
+"""
+from __future__ import annotations
+
+import json
+import math
+import re
+import shutil
+import time
+from collections import Counter, defaultdict
+from pathlib import Path
+
+import numpy as np
+
+from . import images
+from .compare import Comparison
+
+STATUSES = ("pass", "fail", "missing", "stale", "error")
+GENERATED = ("index.html", "chapters.html", "results.json", "scenes", "img", ".parts",
+             "browser-check.png")
+PANEL_WIDTH = 256
+
+
+def clear(out_dir: Path) -> None:
+    """Remove what an earlier run generated (never anything else, e.g. the README)."""
+    for name in GENERATED:
+        p = out_dir / name
+        if p.is_dir():
+            shutil.rmtree(p, ignore_errors=True)
+        elif p.exists():
+            p.unlink()
+
+
+def write_comparison_images(comp: Comparison, out_dir: Path, scene: str,
+                            pass_name: str) -> tuple[dict[str, str], float]:
+    """PNG files of one comparison under ``img/<scene>/``; returns paths relative to
+    ``out_dir`` and the scale of the signed diff heatmap."""
+    folder = out_dir / "img" / scene
+    folder.mkdir(parents=True, exist_ok=True)
+    rel = {}
+
+    def path(kind):
+        rel[kind] = f"img/{scene}/{pass_name}-{kind}.png"
+        return out_dir / rel[kind]
+
+    images.write_linear(path("impl"), comp.images["impl"])
+    images.write_linear(path("golden"), comp.images["golden"])
+    scale = images.write_signed(path("diff"), comp.maps["signed_diff"])
+    if "ssim" in comp.maps:
+        images.write_map(path("ssim"), comp.maps["ssim"], 0.0, 1.0, images.GRAY)
+    if "flip" in comp.maps:
+        images.write_map(path("flip"), comp.maps["flip"], 0.0, 1.0)
+    if "gbuffer_errors" in comp.maps:
+        images.write_classes(path("gbuffer_errors"), comp.maps["gbuffer_errors"])
+    if "z" in comp.maps:
+        images.write_map(path("z"), comp.maps["z"], 0.0, 2.0)
+    return rel, scale
+
+
+def json_safe(value):
+    """Non-finite floats become the strings "inf", "-inf", "nan" (strict JSON has none)."""
+    if isinstance(value, dict):
+        return {str(k): json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [json_safe(v) for v in value]
+    if isinstance(value, (np.floating, float)):
+        v = float(value)
+        return v if math.isfinite(v) else ("nan" if math.isnan(v) else ("inf" if v > 0 else "-inf"))
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, (np.bool_,)):
+        return bool(value)
+    if isinstance(value, Path):
+        return str(value)
+    return value
+
+
+def _fmt(v, digits: int = 6):
+    if v is None:
+        return "\u2014"
+    if isinstance(v, bool):
+        return str(v).lower()
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        v = float(v)
+        if math.isnan(v):
+            return "nan"
+        if math.isinf(v):
+            return "inf" if v > 0 else "-inf"
+        return f"{v:.{digits}g}"
+    return str(v)
+
+
+def _sortval(v):
+    if isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool):
+        v = float(v)
+        return "" if math.isnan(v) else ("1e308" if v == math.inf else ("-1e308" if v == -math.inf else repr(v)))
+    return ""
+
+
+def _env():
+    import jinja2
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(Path(__file__).parent / "templates"),
+                             autoescape=True, undefined=jinja2.StrictUndefined)
+    env.filters["fmt"] = _fmt
+    env.filters["sortval"] = _sortval
+    return env
+
+
+def worst_headroom(record: dict) -> float:
+    heads = [g["headroom"] for g in record.get("gates", []) if g["threshold"] is not None]
+    return min(heads) if heads else math.nan
+
+
+CHAPTER_FILE = re.compile(r"(?:^|/)test_ch(\d+)_[^/]*\.py$")
+
+
+def group_tests(tests: list[dict]) -> list[dict]:
+    """Group test outcomes: per chapter for ``test_chNN_*.py`` files, per folder otherwise."""
+    groups: dict[tuple, dict] = {}
+    for t in tests:
+        path = t["nodeid"].split("::", 1)[0]
+        m = CHAPTER_FILE.search(path)
+        key = (0, int(m.group(1)), "") if m else (1, 0, str(Path(path).parent))
+        g = groups.setdefault(key, {"title": f"chapter {int(m.group(1))}" if m else f"{Path(path).parent}",
+                                    "files": set(), "passed": 0, "failed": 0, "skipped": 0,
+                                    "duration": 0.0, "failures": []})
+        g["files"].add(path)
+        g["duration"] += t.get("duration", 0.0)
+        outcome = t["outcome"]
+        if outcome == "passed":
+            g["passed"] += 1
+        elif outcome == "skipped":
+            g["skipped"] += 1
+        else:
+            g["failed"] += 1
+            g["failures"].append(t)
+    out = []
+    for key in sorted(groups):
+        g = groups[key]
+        g["files"] = sorted(g["files"])
+        out.append(g)
+    return out
+
+
+def write_report(out_dir: Path, records: list[dict], tests: list[dict], session: dict,
+                 scenes: dict[str, dict]) -> Path:
+    """Write index.html, one page per scene, chapters.html and results.json; returns the
+    index path. ``records`` are the per scene x pass results, ``tests`` the outcomes of the
+    other tests, ``scenes`` per-scene facts (fixture text, golden meta, disabled passes)."""
+    t0 = time.perf_counter()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "scenes").mkdir(exist_ok=True)
+    env = _env()
+    order = {p: k for k, p in enumerate(("gbuffer", "book", "pbr"))}
+    records = sorted(records, key=lambda r: (r["scene"], order.get(r["pass"], 9)))
+    for r in records:
+        r["worst_headroom"] = worst_headroom(r)
+    counts = Counter(r["status"] for r in records)
+    counts = {st: counts.get(st, 0) for st in STATUSES}
+    counts["near"] = sum(1 for r in records if r.get("near_threshold"))
+    common = {"root": "", "panel_width": PANEL_WIDTH}
+    screenshot = "browser-check.png" if (out_dir / "browser-check.png").exists() else None
+
+    by_scene = defaultdict(list)
+    for r in records:
+        by_scene[r["scene"]].append(r)
+    gradients = {"diverging": images.css_gradient(images.DIVERGING),
+                 "gray": images.css_gradient(images.GRAY), "magma": images.css_gradient(images.MAGMA)}
+    scene_tpl = env.get_template("scene.html")
+    for name, recs in by_scene.items():
+        facts = scenes.get(name, {})
+        scene = {"name": name, "description": facts.get("description", ""),
+                 "chapter": facts.get("chapter", recs[0].get("chapter", "")),
+                 "fixture": facts.get("fixture", ""), "fixture_text": facts.get("fixture_text", ""),
+                 "golden_meta": facts.get("golden_meta") or {}, "sha256": facts.get("sha256", ""),
+                 "disabled": facts.get("disabled", [])}
+        html = scene_tpl.render(common | {"root": "../"}, scene=scene, records=recs,
+                                gradients=gradients, classes=images.GBUFFER_CLASSES)
+        (out_dir / "scenes" / f"{name}.html").write_text(html, encoding="utf-8")
+
+    timings = dict(session.get("timings", {}))
+    session = dict(session, timings=timings)
+    (out_dir / "index.html").write_text(env.get_template("index.html").render(
+        common, records=records, counts=counts, statuses=STATUSES, session=session,
+        screenshot=screenshot), encoding="utf-8")
+
+    groups = group_tests(tests)
+    totals = {"total": len(tests), "passed": sum(g["passed"] for g in groups),
+              "failed": sum(g["failed"] for g in groups), "skipped": sum(g["skipped"] for g in groups)}
+    (out_dir / "chapters.html").write_text(env.get_template("chapters.html").render(
+        common, groups=groups, totals=totals), encoding="utf-8")
+
+    timings["report writing"] = time.perf_counter() - t0
+    results = {"session": session, "counts": counts, "comparisons": records,
+               "tests": tests, "scenes": scenes}
+    (out_dir / "results.json").write_text(json.dumps(json_safe(results), indent=1), encoding="utf-8")
+    return out_dir / "index.html"

@@ -1,0 +1,1 @@
+"""The three golden passes (DESIGN.md "Goldens"): ``gbuffer``, ``book`` and ``pbr``."""
