@@ -297,11 +297,15 @@ class Harness:
                 "timings": timings, "notes": self.notes,
                 "empty_reason": " ".join(self.notes)}
         t = time.perf_counter()
-        self.index_path = report.write_report(self.report_dir, records, list(self.tests.values()),
-                                              info, scenes)
+        self.records_merged, self.timings_merged = records, timings
+        try:
+            self.index_path = report.write_report(self.report_dir, records,
+                                                  list(self.tests.values()), info, scenes)
+        except Exception:          # a report bug must fail the session loudly, not hide results
+            import traceback
+            self.notes.append("FAILED: writing the report raised:\n" + traceback.format_exc())
+            self.index_path, failed = self.report_dir / "index.html (not written)", True
         timings["report pages"] = time.perf_counter() - t
-        self.records_merged = records
-        self.timings_merged = timings
         if failed and session.exitstatus in (pytest.ExitCode.OK, pytest.ExitCode.NO_TESTS_COLLECTED):
             session.exitstatus = pytest.ExitCode.TESTS_FAILED
 

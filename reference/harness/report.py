@@ -109,7 +109,7 @@ def _sortval(v):
 def _env():
     import jinja2
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(Path(__file__).parent / "templates"),
-                             autoescape=True, undefined=jinja2.StrictUndefined)
+                             autoescape=True)
     env.filters["fmt"] = _fmt
     env.filters["sortval"] = _sortval
     return env
