@@ -1,0 +1,27 @@
+"""Chapter 16: visibility determination above the pixel level.
+
+Modules: :mod:`.view` (camera -> clip matrix), :mod:`.frustum` (outcodes, trivial reject /
+accept, box-face clipping, sphere vs world planes, 16.1), :mod:`.bounds` (world AABBs of scene
+objects), :mod:`.grid` (16.3), :mod:`.octree` / :mod:`.quadtree` (16.4, listing 16.2, loose
+trees), :mod:`.bsp` (triangle BSP, 16.5.1), :mod:`.object_bsp` (object BSP, 16.5.2),
+:mod:`.pvs` (ID-buffer PVS, 16.6.1), :mod:`.portal` (portal rendering, 16.6.2) and
+:mod:`.select` (``select_objects(scene)``, driven by the fixture's ``[visibility]`` table, used
+by :func:`impl.render.render`).
+"""
+from .bsp import TriangleBSP, build_triangle_bsp
+from .frustum import classify_boxes, frustum_planes, outcodes, spheres_visible
+from .grid import Grid
+from .object_bsp import ObjectBSP
+from .octree import Octree, SpatialTree
+from .portal import Portal, PortalGraph
+from .pvs import compute_pvs
+from .quadtree import Quadtree
+from .select import METHOD_KEYS, Selection, select_objects
+from .view import View, view_from_camera
+
+__all__ = [
+    "METHOD_KEYS", "Grid", "ObjectBSP", "Octree", "Portal", "PortalGraph", "Quadtree",
+    "Selection", "SpatialTree", "TriangleBSP", "View", "build_triangle_bsp", "classify_boxes",
+    "compute_pvs", "frustum_planes", "outcodes", "select_objects", "spheres_visible",
+    "view_from_camera",
+]
