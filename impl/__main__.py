@@ -1,0 +1,64 @@
+"""Command line: ``python -m impl render SCENE.toml -o out.png|out.exr [--pass P] [--ssaa N]``.
+
+Bad input (a fixture that fails validation, an unknown pass, an unwritable output) exits with
+status 2 and one line on stderr naming the problem and the fix.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m impl", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("render", help="render a scene fixture with impl.render")
+    r.add_argument("scene", type=Path, help="scene fixture (.toml), e.g. tests/scenes/ch15_sphere_lit.toml")
+    r.add_argument("-o", "--output", type=Path, required=True, help="output image: .png (8-bit) or .exr (float)")
+    r.add_argument("--pass", dest="pass_name", default="color",
+                   choices=("color", "depth", "normal", "uv", "id"), help="what to write (default color)")
+    r.add_argument("--ssaa", type=int, default=None, help="N for NxN supersampling (1..8; default: the fixture's)")
+    return parser
+
+
+def _fail(message: str) -> int:
+    print(f"error: {message}", file=sys.stderr)
+    return 2
+
+
+def main(argv=None) -> int:
+    args = _parser().parse_args(argv)
+    from impl.render import render, write_image
+    from impl.scene import load_scene
+
+    if args.output.suffix.lower() not in (".png", ".exr"):
+        return _fail(f"output {str(args.output)!r}: expected a file ending in .png or .exr; "
+                     f"pass e.g. -o out.png")
+    if not args.output.parent.exists():
+        return _fail(f"output folder {str(args.output.parent)!r} does not exist; create it first")
+    if not args.scene.is_file():
+        return _fail(f"scene {str(args.scene)!r}: no such file; pass a fixture such as "
+                     f"tests/scenes/ch15_sphere_lit.toml")
+    try:
+        scene = load_scene(args.scene)
+    except ValueError as exc:  # SceneError names the file, key and fix
+        return _fail(" ".join(str(exc).split()))
+    start = time.perf_counter()
+    print(f"rendering {scene.name}: {scene.image.width}x{scene.image.height}, "
+          f"{len(scene.objects)} objects ...", file=sys.stderr, flush=True)
+    try:
+        result = render(scene, ssaa=args.ssaa)
+        write_image(args.output, result, args.pass_name)
+    except ValueError as exc:
+        return _fail(" ".join(str(exc).split()))
+    stats = result.stats
+    print(f"wrote {args.output} ({args.pass_name}): {stats['triangles_drawn']}/"
+          f"{stats['triangles_submitted']} triangles drawn in {time.perf_counter() - start:.2f} s",
+          file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

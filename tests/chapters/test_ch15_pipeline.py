@@ -1,0 +1,316 @@
+"""Chapter 15 pipeline end to end on hand-built scenes: G-buffer contract (E), coverage,
+depth, determinism, mirroring, transparency, supersampling, the visibility hook.
+
+``make_scene`` / ``make_object`` build ``impl.scene.model`` dataclasses directly (other
+ch15 test modules import them), so these tests do not depend on the fixture loader.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from impl.render import render
+from impl.scene.model import (Attenuation, Camera, Fog, Image, Light, Lighting, Material, Object,
+                              Scene)
+
+
+def make_material(diffuse=(1.0, 1.0, 1.0), specular=(0.0, 0.0, 0.0), shininess=1.0, **kw):
+    return Material(np.asarray(diffuse, float), np.asarray(specular, float), shininess, **kw)
+
+
+def make_object(positions, indices, *, normals=None, uvs=None, position=(0, 0, 0), scale=1.0,
+                orientation=None, quaternion=None, material=None, shading="phong", cull="back",
+                name="obj"):
+    return Object(name=name, positions=np.asarray(positions, float),
+                  indices=np.asarray(indices, np.int32),
+                  normals=None if normals is None else np.asarray(normals, float),
+                  uvs=None if uvs is None else np.asarray(uvs, float),
+                  position=np.asarray(position, float),
+                  orientation=None if orientation is None else np.asarray(orientation, float),
+                  quaternion=None if quaternion is None else np.asarray(quaternion, float),
+                  scale=np.broadcast_to(np.asarray(scale, float), (3,)).copy(),
+                  material=material or make_material(), shading=shading, cull=cull)
+
+
+def make_scene(objects, *, width=64, height=48, fov_x=90.0, position=(0, 0, 0), target=(0, 0, 1),
+               orientation=None, lights=(), ambient=(1.0, 1.0, 1.0), fog=None, ssaa=1,
+               near=0.1, far=100.0, background=(0.0, 0.0, 0.0), lighting=None, clip_style="opengl",
+               pixel_aspect=1.0, visibility=None):
+    cam = Camera(position=np.asarray(position, float),
+                 target=None if orientation is not None else np.asarray(target, float),
+                 up=None if orientation is not None else np.array([0.0, 1.0, 0.0]),
+                 orientation=None if orientation is None else np.asarray(orientation, float),
+                 fov_x=fov_x, near=near, far=far, pixel_aspect=pixel_aspect, clip_style=clip_style)
+    return Scene(name="test", chapter=15, description="", path=Path("test.toml"), sha256="",
+                 image=Image(width, height, np.asarray(background, float), ssaa), camera=cam,
+                 objects=tuple(objects), lights=tuple(lights), ambient=np.asarray(ambient, float),
+                 fog=fog, lighting=lighting or Lighting(), pbr=None, compare={},
+                 visibility=visibility or {})
+
+
+def quad_object(x0, y0, x1, y1, z, **kw):
+    """A camera-facing rectangle at depth z (clockwise seen from a camera looking along +z),
+    uv (0,0) at its top-left corner."""
+    return make_object([[x0, y1, z], [x1, y1, z], [x1, y0, z], [x0, y0, z]], [[0, 1, 2], [0, 2, 3]],
+                       uvs=[[0, 0], [1, 0], [1, 1], [0, 1]], **kw)
+
+
+def pixel_centres(width, height):
+    return np.meshgrid(np.arange(width) + 0.5, np.arange(height) + 0.5)
+
+
+def test_gbuffer_contract_keys_dtypes_and_background():
+    res = render(make_scene([quad_object(-0.5, -0.5, 0.5, 0.5, 2.0)]))
+    g = res.gbuffer
+    expect = {"depth": ((48, 64), np.float32), "normal": ((48, 64, 3), np.float32),
+              "geo_normal": ((48, 64, 3), np.float32), "uv": ((48, 64, 2), np.float32),
+              "object_id": ((48, 64), np.int32), "triangle_id": ((48, 64), np.int32),
+              "albedo": ((48, 64, 3), np.float32)}
+    assert set(g) == set(expect)
+    for key, (shape, dtype) in expect.items():
+        assert g[key].shape == shape and g[key].dtype == dtype, key
+    assert res.color.shape == (48, 64, 3) and res.color.dtype == np.float32
+    bg = g["object_id"] == 0
+    assert bg.any() and (~bg).any()
+    assert np.all(np.isinf(g["depth"][bg])) and np.all(g["triangle_id"][bg] == -1)
+    assert np.all(g["normal"][bg] == 0) and np.all(g["uv"][bg] == 0) and np.all(g["albedo"][bg] == 0)
+    # the quad faces the camera: geometric normal (0, 0, -1), depth exactly 2 (camera z)
+    assert np.allclose(g["geo_normal"][~bg], [0, 0, -1])
+    assert np.allclose(g["depth"][~bg], 2.0, rtol=1e-6)
+    for key in ("objects_submitted", "triangles_submitted", "triangles_drawn", "timings_ms"):
+        assert key in res.stats
+    assert res.stats["triangles_submitted"] == 2 and res.stats["triangles_drawn"] == 2
+
+
+def test_camera_facing_quad_covers_exactly_the_pixel_centres_inside():
+    # 90 deg fov, 64x48, quad in camera space at z = 4: x_screen = 32 + 32 x / 4 and
+    # y_screen = 24 - 32 y / 4 (zoom_y = zoom_x * W/H = 4/3 -> 24 * 4/3 / 4 = 8 px per unit).
+    x0, y0, x1, y1, z = -1.3, -0.71, 2.05, 1.4, 4.0
+    res = render(make_scene([quad_object(x0, y0, x1, y1, z)]))
+    cx, cy = pixel_centres(64, 48)
+    sx0, sx1 = 32 + 8 * x0, 32 + 8 * x1
+    sy0, sy1 = 24 - 8 * y1, 24 - 8 * y0
+    inside = (cx >= sx0) & (cx < sx1) & (cy >= sy0) & (cy < sy1)
+    assert np.array_equal(res.gbuffer["object_id"] > 0, inside)
+
+
+def _fan(n, centre_z=3.0, radius=2.0, phase=0.1):
+    """n triangles around a centre vertex, clockwise seen from the camera (front faces)."""
+    ang = phase - 2 * np.pi * np.arange(n) / n  # decreasing angle = clockwise with y up
+    rim = np.stack([radius * np.cos(ang), radius * np.sin(ang), np.full(n, centre_z)], axis=1)
+    verts = np.vstack([[0.0, 0.0, centre_z], rim])
+    tris = [[0, 1 + k, 1 + (k + 1) % n] for k in range(n)]
+    return verts, tris
+
+
+@pytest.mark.parametrize("n", [7, 64])
+def test_fan_around_a_vertex_has_no_gaps_and_no_double_draws(n):
+    verts, tris = _fan(n)
+    scene = make_scene([make_object(verts, tris)], width=96, height=96)
+    # count every sample's coverage with one object per triangle: the sum must be 1 inside
+    objs = [make_object(verts, [t], name=f"t{k}") for k, t in enumerate(tris)]
+    covered = np.zeros((96, 96), int)
+    for k in range(n):
+        covered += render(make_scene(objs, width=96, height=96), objects=[k]).gbuffer["object_id"] > 0
+    whole = render(scene).gbuffer["object_id"] > 0
+    assert covered.max() == 1, "a shared-edge pixel was drawn twice"
+    assert np.array_equal(covered == 1, whole), "a gap: the union differs from the whole polygon"
+    # and the whole fan covers the pixel centres inside the n-gon (centre of the image sits on
+    # the shared vertex: every triangle meets there)
+    assert whole[48, 48] and whole[47, 47] and whole[47, 48] and whole[48, 47]
+
+
+def test_shared_edge_of_two_triangles_drawn_once_random():
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        a, b = rng.uniform(-2, 2, 2), rng.uniform(-2, 2, 2)
+        c, d = rng.uniform(-2, 2, 2), rng.uniform(-2, 2, 2)
+        p = lambda q: [q[0], q[1], 3.0]
+        t1, t2 = [p(a), p(b), p(c)], [p(b), p(a), p(d)]
+        objs = [make_object(t1, [[0, 1, 2]], cull="none"), make_object(t2, [[0, 1, 2]], cull="none")]
+        masks = [render(make_scene(objs, width=80, height=80), objects=[k]).gbuffer["object_id"] > 0
+                 for k in range(2)]
+        # c and d on the same side of ab: the triangles overlap, skip those draws
+        side = lambda q: np.sign((b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]))
+        if side(c) != side(d):
+            assert not np.any(masks[0] & masks[1])
+
+
+def test_perspective_correct_uv_on_a_receding_plane():
+    # a floor plane y = -1 from z = 1 to z = 9, uv: u = (x + 2)/4, v = (9 - z)/8 (v = 0 far)
+    verts = [[-2, -1, 9], [2, -1, 9], [2, -1, 1], [-2, -1, 1]]
+    obj = make_object(verts, [[0, 1, 2], [0, 2, 3]], uvs=[[0, 0], [1, 0], [1, 1], [0, 1]],
+                      cull="none")
+    w, h = 64, 64
+    res = render(make_scene([obj], width=w, height=h, fov_x=90.0))
+    g = res.gbuffer
+    hit = g["object_id"] > 0
+    cx, cy = pixel_centres(w, h)
+    # camera ray through the centre: direction (xn, yn, 1) with xn = (cx - 32)/32, yn = (32 - cy)/32
+    xn, yn = (cx - w / 2) / (w / 2), (h / 2 - cy) / (h / 2)
+    t = -1.0 / yn[hit]          # hit the plane y = -1 at z = t
+    u_exact, v_exact = (xn[hit] * t + 2) / 4, (9 - t) / 8
+    assert hit.sum() > 500
+    # float32 storage of uv: 1e-5 absolute is ~100 ulps at 1
+    assert np.max(np.abs(g["uv"][hit][:, 0] - u_exact)) < 1e-5
+    assert np.max(np.abs(g["uv"][hit][:, 1] - v_exact)) < 1e-5
+    assert np.allclose(g["depth"][hit], t, rtol=1e-6)
+    # screen-linear (affine) interpolation would be off by far more than that
+    assert np.max(np.abs(v_exact - (1 - (cy[hit] - cy[hit].min()) / np.ptp(cy[hit])))) > 0.05
+
+
+def test_depth_interpenetration_line_is_where_the_depths_cross():
+    # two triangles crossing along x = 0: A's depth 4 + x, B's depth 4 - x
+    a = make_object([[-2, 2, 2], [2, 2, 6], [0, -2, 4]], [[0, 1, 2]], name="a")
+    b = make_object([[-2, 2, 6], [2, 2, 2], [0, -2, 4]], [[0, 1, 2]], name="b")
+    res = render(make_scene([a, b], width=64, height=64, fov_x=90.0))
+    ids = res.gbuffer["object_id"]
+    cx, _ = pixel_centres(64, 64)
+    both = ids > 0
+    assert np.all(ids[both & (cx < 31.5)] == 1) and np.all(ids[both & (cx > 32.5)] == 2)
+
+
+def test_equal_depth_first_drawn_wins_and_nearer_wins():
+    far = quad_object(-1, -1, 1, 1, 5.0, name="far")
+    near = quad_object(-0.5, -0.5, 0.5, 0.5, 3.0, name="near")
+    ids = render(make_scene([far, near])).gbuffer["object_id"]
+    assert ids[24, 32] == 2 and ids[24, 26] == 1
+    ids = render(make_scene([near, far])).gbuffer["object_id"]
+    assert ids[24, 32] == 1
+    same = [quad_object(-1, -1, 1, 1, 5.0), quad_object(-1, -1, 1, 1, 5.0)]
+    assert np.all(render(make_scene(same)).gbuffer["object_id"][24, 27:37] == 1)
+
+
+def test_two_renders_are_bit_identical():
+    verts, tris = _fan(40)
+    lights = [Light("point", np.ones(3), np.ones(3), np.array([1.0, 1.0, 0.0]), None,
+                    Attenuation("linear", 1.0, 6.0))]
+    scene = make_scene([make_object(verts, tris, material=make_material(specular=(1, 1, 1), shininess=8))],
+                       lights=lights, ambient=(0.1, 0.1, 0.1), ssaa=2)
+    a, b = render(scene), render(scene)
+    assert a.color.tobytes() == b.color.tobytes()
+    for key in a.gbuffer:
+        assert a.gbuffer[key].tobytes() == b.gbuffer[key].tobytes()
+
+
+def test_mirrored_object_keeps_outside_front_faces_and_normals():
+    # a closed box mirrored in x: back-face culling must still show the outside
+    from impl.mesh.generators import box
+    m = box(1.0)
+    mk = lambda scale, cull="back": make_object(m.positions, m.indices, normals=m.normals,
+                                                 position=(0, 0, 3), scale=scale, cull=cull)
+    plain = render(make_scene([mk((1, 1, 1))])).gbuffer
+    mirrored = render(make_scene([mk((-1, 1, 1))])).gbuffer
+    hit = plain["object_id"] > 0
+    assert np.array_equal(hit, mirrored["object_id"] > 0)
+    # the visible face is the front face z = -0.5 at depth 2.5, outward normal -z
+    assert np.allclose(mirrored["depth"][hit], 2.5, rtol=1e-6)
+    assert np.allclose(mirrored["geo_normal"][hit], [0, 0, -1], atol=1e-6)
+    assert np.allclose(mirrored["normal"][hit], [0, 0, -1], atol=1e-6)
+    # reverse culling shows the inside back face at depth 3.5
+    inside = render(make_scene([mk((-1, 1, 1), "front")])).gbuffer
+    assert np.isclose(inside["depth"][24, 32], 3.5, rtol=1e-6)
+    assert np.all(inside["depth"][hit] > 2.5)
+
+
+def test_cull_modes_on_a_single_triangle():
+    cw = [[-1, 1, 3], [1, 1, 3], [0, -1, 3]]      # clockwise seen from the camera: front
+    ccw = [cw[0], cw[2], cw[1]]
+    for verts, mode, visible in [(cw, "back", True), (ccw, "back", False), (cw, "front", False),
+                                 (ccw, "front", True), (cw, "none", True), (ccw, "none", True)]:
+        ids = render(make_scene([make_object(verts, [[0, 1, 2]], cull=mode)])).gbuffer["object_id"]
+        assert (ids.max() > 0) == visible, (mode, visible)
+
+
+def test_sphere_in_a_non_square_window_is_a_circle():
+    from impl.mesh.generators import uv_sphere
+    m = uv_sphere(1.0, 48, 96)
+    obj = make_object(m.positions, m.indices, normals=m.normals, position=(0, 0, 5))
+    g = render(make_scene([obj], width=160, height=80, fov_x=60.0)).gbuffer
+    rows, cols = np.nonzero(g["object_id"] > 0)
+    w, h = cols.max() - cols.min() + 1, rows.max() - rows.min() + 1
+    assert abs(w - h) <= 1, (w, h)  # the book's inverted ratio would give w/h = 4
+
+
+def test_alpha_blending_and_alpha_test():
+    back = quad_object(-2, -2, 2, 2, 6.0, material=make_material((0.0, 0.0, 1.0)), name="back")
+    glass = quad_object(-1, -1, 1, 1, 3.0, material=make_material((1.0, 0.0, 0.0), opacity=0.25), name="glass")
+    res = render(make_scene([glass, back]))
+    c = res.color[24, 32]
+    assert np.allclose(c, [0.25, 0.0, 0.75], atol=1e-6)    # a src + (1 - a) dst, drawn after opaque
+    assert res.gbuffer["object_id"][24, 32] == 2           # transparent: not in the G-buffer
+    # a transparent object behind an opaque one is hidden (depth-tested)
+    hidden = quad_object(-1, -1, 1, 1, 8.0, material=make_material((1.0, 0.0, 0.0), opacity=0.5))
+    assert np.allclose(render(make_scene([back, hidden])).color[24, 32], [0, 0, 1])
+    # alpha test: opacity 1, texture alpha 0.3 < cutoff 0.5 -> discarded (no colour, no depth)
+    from impl.scene.model import Texture
+    tex = Texture(Path("t"), np.full((2, 2, 4), [1, 1, 1, 0.3], np.float32), "nearest", "clamp")
+    cut = quad_object(-1, -1, 1, 1, 3.0, material=make_material((1, 1, 1), texture=tex, alpha_cutoff=0.5))
+    res = render(make_scene([cut, back]))
+    assert res.gbuffer["object_id"][24, 32] == 2 and np.allclose(res.color[24, 32], [0, 0, 1])
+    keep = dataclasses.replace(cut, material=dataclasses.replace(cut.material, alpha_cutoff=0.2))
+    assert render(make_scene([keep, back])).gbuffer["object_id"][24, 32] == 1
+
+
+def test_supersampling_averages_an_ordered_grid():
+    # a half-plane edge at x_screen = 32.3: pixel 32 is 30% covered -> with 4x4 samples at
+    # (k + 0.5)/4 = .125 .375 ... one column of four (.125) lies left of .3 -> 25%
+    edge = -1 + 2 * 32.3 / 64  # clip-space x of the edge at z = 1 (zoom 1)
+    obj = quad_object(-5, -5, edge * 4, 5, 4.0, material=make_material((1, 1, 1)))
+    col = render(make_scene([obj]), ssaa=4).color[:, 32, 0]
+    assert np.allclose(col, 0.25, atol=1e-6)
+    assert np.allclose(render(make_scene([obj]), ssaa=1).color[:, 32, 0], 0.0)   # centre .5 > .3
+    # the G-buffer stays at pixel centres under SSAA
+    assert np.array_equal(render(make_scene([obj]), ssaa=4).gbuffer["object_id"],
+                          render(make_scene([obj]), ssaa=1).gbuffer["object_id"])
+
+
+def test_object_selection_and_ids_are_fixture_ids():
+    objs = [quad_object(-2, -2, -1, -1, 3.0, name="a"), quad_object(1, 1, 2, 2, 3.0, name="b")]
+    res = render(make_scene(objs), objects=[1])
+    assert set(np.unique(res.gbuffer["object_id"])) == {0, 2}
+    assert res.stats["objects_submitted"] == 1
+    with pytest.raises(ValueError, match="object indices"):
+        render(make_scene(objs), objects=[5])
+    with pytest.raises(ValueError, match="ssaa"):
+        render(make_scene(objs), ssaa=0)
+
+
+def test_visibility_hook_is_called_when_the_scene_asks(monkeypatch):
+    import impl.visibility as vis
+
+    class Selection:
+        def __init__(self, indices, stats):
+            self.indices, self.stats = indices, stats
+
+    calls = []
+
+    def select_objects(scene):
+        calls.append(scene)
+        return Selection([0], {"method": "frustum", "culled": 1})
+
+    monkeypatch.setattr(vis, "select_objects", select_objects, raising=False)
+    objs = [quad_object(-2, -2, -1, -1, 3.0), quad_object(1, 1, 2, 2, 3.0)]
+    res = render(make_scene(objs, visibility={"method": "frustum"}))
+    assert len(calls) == 1 and res.stats["visibility"] == {"method": "frustum", "culled": 1}
+    assert set(np.unique(res.gbuffer["object_id"])) == {0, 1}
+    # explicit objects bypass the hook; scenes without a method never call it
+    render(make_scene(objs, visibility={"method": "frustum"}), objects=[1])
+    render(make_scene(objs))
+    assert len(calls) == 1
+
+
+def test_directx_and_opengl_clip_styles_give_the_same_image():
+    from impl.mesh.generators import torus
+    m = torus()
+    obj = make_object(m.positions, m.indices, normals=m.normals, position=(0, 0, 3),
+                      orientation=(20, 40, 0))
+    light = [Light("directional", np.ones(3), np.ones(3), None, np.array([0.0, -1.0, 1.0]) / math.sqrt(2))]
+    gl = render(make_scene([obj], lights=light, clip_style="opengl"))
+    dx = render(make_scene([obj], lights=light, clip_style="directx"))
+    assert np.array_equal(gl.color, dx.color)
+    assert np.array_equal(gl.gbuffer["object_id"], dx.gbuffer["object_id"])
