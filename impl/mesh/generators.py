@@ -9,7 +9,7 @@ turns the closed ones into closed manifolds.
 
 import numpy as np
 
-from . import teapot as _teapot
+from . import teapot_data as _teapot
 from .normals import face_cross, vertex_normals
 from .trimesh import TriMesh
 from .weld import delete_degenerate_triangles, weld_map
@@ -42,7 +42,8 @@ def _grid_indices(columns, rows):
     i, j = np.meshgrid(np.arange(columns), np.arange(rows), indexing="xy")
     a = (j * (columns + 1) + i).ravel()
     b, c, d = a + 1, a + columns + 2, a + columns + 1
-    return np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)]).astype(np.int32)
+    # Interleaved per cell, row by row: a cache-friendly order (14.1.4).
+    return np.stack([a, b, c, a, c, d], 1).reshape(-1, 3).astype(np.int32)
 
 
 def _uv_grid(columns, rows):
@@ -240,7 +241,7 @@ def icosphere(radius=1.0, subdivisions=2):
 
 
 def teapot(subdivisions=8):
-    """The Utah teapot (Newell's 32 Bezier patches, 306 control points, ``impl.mesh.teapot``)
+    """The Utah teapot (Newell's 32 Bezier patches, 306 control points, ``impl.mesh.teapot_data``)
     in its own units (body radius 2, height 3.15), y-up, base at y = 0, spout toward +x.
 
     Each patch is tessellated into ``subdivisions x subdivisions`` quads; triangles that

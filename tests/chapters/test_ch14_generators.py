@@ -6,7 +6,7 @@ import pytest
 from impl.mesh import GENERATORS, teapot as teapot_mesh
 from impl.mesh.generators import box, cone, cylinder, icosphere, plane, quad, torus, uv_sphere
 from impl.mesh.normals import face_normals
-from impl.mesh.teapot import PARTS, PATCHES, POINTS
+from impl.mesh.teapot_data import PARTS, PATCHES, POINTS
 from impl.mesh.topology import euler_characteristic, is_closed, is_consistently_wound, signed_volume
 from impl.mesh.weld import weld
 
