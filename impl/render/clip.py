@@ -45,7 +45,7 @@ def outcodes(clip: np.ndarray, style: str = "opengl") -> np.ndarray:
     return code
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def clip_polygon_plane(src, n, dist, dst):
     """One Sutherland-Hodgman pass (15.9.2, fig. 15.25) of the n rows of ``src`` (each a vertex
     with any attributes) against a plane, given the signed distance of each vertex (inside iff
@@ -78,7 +78,7 @@ def clip_polygon_plane(src, n, dist, dst):
     return m if m >= 3 else 0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def clip_homogeneous(poly, n, scratch, dist, directx):
     """Clip the polygon in ``poly[:n]`` (columns x, y, z, w, then attributes) against the six
     clip planes in turn, ping-ponging through ``scratch``; the result is left in ``poly``.

@@ -22,7 +22,7 @@ FLAT, GOURAUD, PHONG = 0, 1, 2
 SHADING_MODES = {"flat": FLAT, "gouraud": GOURAUD, "phong": PHONG}
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def shade_fragments(frag_sample, frag_tri, frag_b1, frag_b2, blend, color, tris, tri_obj,
                     positions, normals, uvs, face_diff, face_spec, vert_diff, vert_spec, vert_fog,
                     obj_int, obj_f, texels, tex_info, lights, frame, want_g, g_normal, g_uv,

@@ -255,7 +255,8 @@ def render(scene, *, ssaa: int | None = None, objects=None) -> RenderResult:
     zx, zy = zoom_xy(cam.fov_x, width, height, cam.pixel_aspect)
     view_clip = view_matrix(eye, basis) @ clip_matrix(zx, zy, cam.near, cam.far, cam.clip_style)
     directx = cam.clip_style == "directx"
-    frame = pack_frame_geometry(scene, order, view_clip)
+    with np.errstate(all="ignore"):  # non-finite vertices are dropped by the rasteriser
+        frame = pack_frame_geometry(scene, order, view_clip)
     lights, consts = pack_lights(scene.lights), pack_frame(scene, eye, basis[2])
     lit = _vertex_and_face_lighting(frame, lights, consts) + (lights, consts)
     t1 = time.perf_counter()

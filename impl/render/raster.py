@@ -33,7 +33,7 @@ O_DIFFUSE, O_SPECULAR, O_SHININESS, O_OPACITY, O_CUTOFF = 0, 3, 6, 7, 8
 OBJ_FLOAT_COLUMNS = 9
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def edge_function(ax, ay, bx, by, px, py):
     """(b - a) x (p - a) in y-down screen space, exactly antisymmetric in a and b."""
     if ay > by or (ay == by and ax > bx):
@@ -41,14 +41,14 @@ def edge_function(ax, ay, bx, by, px, py):
     return (bx - ax) * (py - ay) - (by - ay) * (px - ax)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def is_top_left(ax, ay, bx, by):
     """Top or left edge a->b of a clockwise (y-down) triangle."""
     dy = by - ay
     return dy < 0.0 or (dy == 0.0 and bx > ax)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def fragment_alpha(obj, b0, b1, b2, ia, ib, ic, obj_int, obj_f, uvs, texels, tex_info, rgba):
     """alpha = opacity * texture alpha at the fragment (uv interpolated, or the barycentrics
     (b1, b2) of the listed index order when the mesh has no uvs)."""
@@ -67,7 +67,7 @@ def fragment_alpha(obj, b0, b1, b2, ia, ib, ic, obj_int, obj_f, uvs, texels, tex
     return alpha
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rasterize(clip, tris, tri_list, tri_obj, obj_int, obj_f, uvs, texels, tex_info, directx,
               n_ss, scissor, depth, tri_buf, b1_buf, b2_buf, emit, frag_sample, frag_tri,
               frag_b1, frag_b2):

@@ -67,7 +67,7 @@ def pack_frame(scene, eye, forward) -> np.ndarray:
     return f
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def linear_ramp(d, d_min, d_max):
     """1 at d <= d_min, 0 at d >= d_max, linear between (15.4.7 attenuation)."""
     if d <= d_min:
@@ -77,13 +77,13 @@ def linear_ramp(d, d_min, d_max):
     return (d_max - d) / (d_max - d_min)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def fog_density(d, d_min, d_max):
     """Eq. 15.15: 0 at d <= d_min, 1 at d >= d_max, linear between."""
     return 1.0 - linear_ramp(d, d_min, d_max)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def spot_cone(cos_theta, hotspot, falloff):
     """Cone factor of a spot light: 1 inside the hotspot angle, 0 beyond the falloff angle,
     linear in the angle between (Mitsuba's spot emitter)."""
@@ -95,7 +95,7 @@ def spot_cone(cos_theta, hotspot, falloff):
     return (falloff - theta) / (falloff - hotspot)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def lighting(px, py, pz, nx, ny, nz, shininess, lights, frame, out_diff, out_spec):
     """v_diff and v_spec (eq. 15.17) at world point p with unit normal n; see the module doc."""
     for c in range(3):
@@ -143,7 +143,7 @@ def lighting(px, py, pz, nx, ny, nz, shininess, lights, frame, out_diff, out_spe
                 out_spec[c] += intensity * spec * lights[j, 4 + c]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def fog_at(px, py, pz, frame):
     """Fog density f at world point p (0 when fog is off): radial |p - eye| or camera z."""
     mode = frame[F_FOG_MODE]
@@ -157,7 +157,7 @@ def fog_at(px, py, pz, frame):
     return fog_density(d, frame[F_FOG_MIN], frame[F_FOG_MAX])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def light_points(points, normals, shininess, lights, frame, out_diff, out_spec, out_fog):
     """v_diff, v_spec and fog density at many points (Gouraud vertices, flat-shaded centroids)."""
     d = np.empty(3)
