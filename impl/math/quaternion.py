@@ -9,7 +9,7 @@ Unit quaternions are assumed wherever a rotation is meant (``to_matrix``, ``rota
 
 import numpy as np
 
-from . import _kernels
+from . import _kernels, vector as _vector
 from ._arrays import as_float, check_trailing, flatten_batch
 
 __all__ = [
@@ -44,20 +44,18 @@ def negate(q):
 
 
 def magnitude(q):
-    """||q|| = sqrt(w^2 + x^2 + y^2 + z^2) (Eq 10.6), shape (...)."""
-    q = _q(q)
-    return np.sqrt(np.einsum("...i,...i->...", q, q))
+    """||q|| = sqrt(w^2 + x^2 + y^2 + z^2) (Eq 10.6), shape (...); overflow/underflow-safe."""
+    return _vector.magnitude(_q(q))
 
 
 def normalize(q):
-    """q / ||q||; the zero quaternion has no direction: ValueError naming the bad items."""
+    """q / ||q|| (safe for tiny and huge q); the zero quaternion has no direction: ValueError."""
     q = _q(q)
-    n = magnitude(q)
-    if np.any(n == 0):
-        bad = np.argwhere(np.atleast_1d(n == 0))[:3].tolist()
+    if np.any(np.all(q == 0, axis=-1)):
+        bad = np.argwhere(np.atleast_1d(np.all(q == 0, axis=-1)))[:3].tolist()
         raise ValueError(f"normalize: got zero quaternion(s) at index {bad}; a quaternion of "
                          f"magnitude 0 has no direction (use identity() instead)")
-    return q / n[..., None]
+    return _vector.normalize(q)
 
 
 def conjugate(q):

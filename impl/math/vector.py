@@ -41,9 +41,18 @@ def magnitude_squared(v):
     return np.einsum("...i,...i->...", v, v)
 
 
+def _max_abs(v):
+    s = np.max(np.abs(v), axis=-1)
+    return s, np.where(s > 0, s, 1)
+
+
 def magnitude(v):
-    """||v|| = sqrt(sum v_i^2) (Eq 5.3-5.4), shape (...)."""
-    return np.sqrt(magnitude_squared(v))
+    """||v|| = sqrt(sum v_i^2) (Eq 5.3-5.4), shape (...); scaled by max |v_i| first, so huge
+    (1e200) and tiny (1e-200) vectors neither overflow nor lose precision to underflow."""
+    v = as_float(v)
+    s, safe = _max_abs(v)
+    u = v / safe[..., None]
+    return s * np.sqrt(np.einsum("...i,...i->...", u, u))
 
 
 def scale(v, k):
@@ -66,12 +75,14 @@ def normalize(v, zero="keep"):
     if zero not in ("keep", "raise"):
         raise ValueError(f'normalize: zero must be "keep" or "raise", got {zero!r}')
     v = as_float(v)
-    n = magnitude(v)
-    is_zero = n == 0
+    s, safe = _max_abs(v)
+    is_zero = s == 0
     if zero == "raise" and np.any(is_zero):
         raise ValueError("normalize: got the zero vector, which has no direction (5.7); "
                          "check the input or use zero='keep'")
-    return v / np.where(is_zero, 1, n)[..., None]
+    u = v / safe[..., None]
+    n = np.sqrt(np.einsum("...i,...i->...", u, u))
+    return u / np.where(is_zero, 1, n)[..., None]
 
 
 def add(a, b):
@@ -109,12 +120,12 @@ def angle_between(a, b):
 
 
 def project_parallel(v, n):
-    """v_par = n (v . n) / ||n||^2, the part of v along n (Eq 5.19); n must be nonzero."""
+    """v_par = n (v . n) / ||n||^2 = (v . n^) n^, the part of v along n (Eq 5.19); n != 0."""
     v, n = _same(v, n, "project_parallel")
-    nn = magnitude_squared(n)
-    if np.any(nn == 0):
+    if np.any(np.all(n == 0, axis=-1)):
         raise ValueError("project_parallel: got n = 0; projection needs a nonzero direction")
-    return n * (dot(v, n) / nn)[..., None]
+    u = normalize(n)
+    return u * dot(v, u)[..., None]
 
 
 def project_perpendicular(v, n):

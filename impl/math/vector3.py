@@ -113,13 +113,22 @@ class Vector3:
         return self
 
     def normalize(self):
-        """Make unit length in place; the zero vector is left unchanged (Listing 6.1)."""
+        """Make unit length in place; the zero vector is left unchanged (Listing 6.1). Vectors
+        whose squared length under- or overflows are rescaled first (the C++ would leave a tiny
+        vector unchanged and zero a huge one)."""
         mag_sq = self.x * self.x + self.y * self.y + self.z * self.z
-        if mag_sq > 0.0:
-            k = 1.0 / math.sqrt(mag_sq)
-            self.x *= k
-            self.y *= k
-            self.z *= k
+        if not 1e-300 < mag_sq < 1e300:
+            s = max(abs(self.x), abs(self.y), abs(self.z))
+            if s == 0.0 or s != s or s == math.inf:
+                return
+            self.x /= s
+            self.y /= s
+            self.z /= s
+            mag_sq = self.x * self.x + self.y * self.y + self.z * self.z
+        k = 1.0 / math.sqrt(mag_sq)
+        self.x *= k
+        self.y *= k
+        self.z *= k
 
 
 _object_new = object.__new__
@@ -135,8 +144,8 @@ def _new(x, y, z):
 
 
 def vector_mag(a):
-    """||a|| (vectorMag)."""
-    return math.sqrt(a.x * a.x + a.y * a.y + a.z * a.z)
+    """||a|| (vectorMag), without overflow or underflow (math.hypot)."""
+    return math.hypot(a.x, a.y, a.z)
 
 
 def cross_product(a, b):
@@ -146,8 +155,7 @@ def cross_product(a, b):
 
 def distance(a, b):
     """||a - b|| (distance)."""
-    dx, dy, dz = a.x - b.x, a.y - b.y, a.z - b.z
-    return math.sqrt(dx * dx + dy * dy + dz * dz)
+    return math.hypot(a.x - b.x, a.y - b.y, a.z - b.z)
 
 
 K_ZERO_VECTOR = Vector3(0.0, 0.0, 0.0)
