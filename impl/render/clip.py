@@ -41,8 +41,7 @@ def outcodes(clip: np.ndarray, style: str = "opengl") -> np.ndarray:
     near_dist = z if style == "directx" else z + w
     code = ((x < -w) * LEFT | (x > w) * RIGHT | (y < -w) * BOTTOM | (y > w) * TOP
             | (near_dist < 0) * NEAR | (z > w) * FAR).astype(np.int32)
-    code[~np.all(np.isfinite(clip), axis=-1)] = 63
-    return code
+    return np.where(np.all(np.isfinite(clip), axis=-1), code, np.int32(63)).astype(np.int32)
 
 
 @njit(cache=True, error_model="numpy")
