@@ -281,6 +281,10 @@ class Harness:
             self.config.workeroutput["harness_part"] = str(part)
             return
         parts = [self._part()] + [json.loads(p.read_text()) for p in self.part_files if p.is_file()]
+        for p in self.part_files:
+            p.unlink(missing_ok=True)
+        if (self.report_dir / ".parts").is_dir() and not any((self.report_dir / ".parts").iterdir()):
+            (self.report_dir / ".parts").rmdir()
         records, scenes = [], {}
         timings = {k: 0.0 for k in self.timings}
         for part in parts:

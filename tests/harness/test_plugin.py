@@ -1,0 +1,208 @@
+"""The pytest plugin, run in throw-away projects with pytester: statuses (pass, fail, missing,
+stale, error), the empty-session rule, one render per scene, the chapters page, and the
+xdist merge into one report. The scene loader and renderer are small fakes (ini options
+``harness_scene_loader`` / ``harness_renderer``) so these tests do not depend on impl; the
+goldens are real contract-F folders written by ``reference.goldens``."""
+import hashlib
+import json
+import textwrap
+from pathlib import Path
+from types import ModuleType
+
+import pytest
+
+# pytester's in-process runs drop modules first imported inside them; re-importing a
+# nanobind extension (OpenImageIO) in one process aborts it, so import them here, once.
+import flip_evaluator  # noqa: F401
+import jinja2  # noqa: F401
+import OpenImageIO  # noqa: F401
+import scipy.special  # noqa: F401
+import skimage.metrics  # noqa: F401
+from reference.goldens import write_golden_folder
+
+pytest_plugins = ["pytester"]
+
+FAKES = textwrap.dedent('''
+    """Fake scene loader and renderer: a fixture's [fake] table sets the picture."""
+    import hashlib, tomllib
+    from pathlib import Path
+    from types import SimpleNamespace
+    import numpy as np
+
+    def load_scene(path, root=None):
+        data = Path(path).read_bytes()
+        raw = tomllib.loads(data.decode())
+        return SimpleNamespace(name=Path(path).stem, path=Path(path), compare=raw.get("compare", {}),
+                               sha256=hashlib.sha256(data).hexdigest(), pbr=raw.get("pbr"),
+                               image=SimpleNamespace(ssaa=1), fake=raw.get("fake", {}))
+
+    def picture(fake, h=24, w=32):
+        y, x = np.mgrid[0:h, 0:w]
+        b = fake.get("brightness", 0.5)
+        color = np.stack([b * x / w, b * y / h, np.full((h, w), b)], -1).astype(np.float32)
+        obj = ((x > 8) & (x < 24)).astype(np.int32)
+        n = np.zeros((h, w, 3), np.float32); n[..., 2] = -obj
+        gb = {"depth": np.where(obj > 0, 3.0, np.inf).astype(np.float32), "normal": n, "geo_normal": n,
+              "uv": np.stack([x / w, y / h], -1).astype(np.float32) * obj[..., None],
+              "object_id": obj, "triangle_id": np.where(obj > 0, 0, -1).astype(np.int32),
+              "albedo": (0.5 * obj[..., None] * np.ones(3)).astype(np.float32)}
+        return SimpleNamespace(color=color, gbuffer=gb, stats={})
+
+    def render(scene):
+        with open(Path(scene.path).parent.parent / "renders.log", "a") as f:
+            f.write(scene.name + "\\n")
+        if scene.fake.get("raise"):
+            raise RuntimeError("renderer exploded")
+        return picture(scene.fake)
+''')
+
+INI = textwrap.dedent("""
+    [pytest]
+    pythonpath = .
+    harness_scenes_dir = scenes
+    harness_scene_loader = fakes:load_scene
+    harness_renderer = fakes:render
+""")
+
+
+@pytest.fixture
+def project(pytester):
+    pytester.makefile(".ini", pytest=INI)
+    pytester.makepyfile(conftest='pytest_plugins = ["reference.harness.plugin"]', fakes=FAKES)
+    (pytester.path / "scenes").mkdir()
+    fakes = ModuleType("fakes")
+    exec(FAKES, fakes.__dict__)
+    return pytester, fakes
+
+
+def add_scene(pytester, fakes, name, body="", golden="same", golden_body=None):
+    """Write scenes/NAME.toml and (unless golden is None) its golden, rendered by the fake
+    from ``golden_body`` (default: the same fixture). ``golden="stale"`` records a wrong hash."""
+    path = pytester.path / "scenes" / f"{name}.toml"
+    path.write_text(body)
+    if golden is None:
+        return path
+    import tomllib
+    raw = tomllib.loads(golden_body if golden_body is not None else body)
+    pic = fakes.picture(raw.get("fake", {}))
+    sha = hashlib.sha256(path.read_bytes()).hexdigest() if golden != "stale" else "0" * 64
+    folder = pytester.path / "golden" / name
+    folder.mkdir(parents=True)
+    write_golden_folder(folder, gbuffer=pic.gbuffer, book=pic.color,
+                        meta={"scene_sha256": sha, "spp": 16, "command": "test"},
+                        preview=(pic.color * 255).astype("uint8"))
+    return path
+
+
+def results(pytester):
+    return json.loads((pytester.path / "reports" / "results.json").read_text())
+
+
+def test_pass_renders_once_per_scene_and_writes_the_report(project):
+    pytester, fakes = project
+    add_scene(pytester, fakes, "alpha", "[fake]\nbrightness = 0.5\n")
+    res = pytester.runpytest_inprocess("-v")
+    res.assert_outcomes(passed=2)
+    res.stdout.fnmatch_lines(["*scenes/alpha.toml::test_golden?alpha-gbuffer? PASSED*",
+                              "*scenes/alpha.toml::test_golden?alpha-book? PASSED*",
+                              "*report: */reports/index.html"])
+    assert (pytester.path / "renders.log").read_text().split() == ["alpha"]   # once, 2 passes
+    data = results(pytester)
+    assert [(r["pass"], r["status"]) for r in data["comparisons"]] == [("gbuffer", "pass"), ("book", "pass")]
+    book = data["comparisons"][1]["metrics"]
+    for key in ("max_abs_error", "mean_abs_error", "rmse", "psnr", "over_tolerance_fraction",
+                "ssim", "flip_mean", "max_abs_error_stable"):
+        assert key in book
+    index = (pytester.path / "reports" / "index.html").read_text()
+    assert "alpha" in index and "img/alpha/book-impl.png" in index
+    page = (pytester.path / "reports" / "scenes" / "alpha.html").read_text()
+    assert "flicker" in page and "brightness = 0.5" in page and "scene_sha256" in page
+    for kind in ("impl", "golden", "diff", "ssim", "flip"):
+        assert (pytester.path / "reports" / "img" / "alpha" / f"book-{kind}.png").is_file()
+
+
+def test_fail_missing_stale_and_error_statuses(project):
+    pytester, fakes = project
+    add_scene(pytester, fakes, "bright", "[fake]\nbrightness = 0.6\n", golden_body="[fake]\nbrightness = 0.5\n")
+    add_scene(pytester, fakes, "nogolden", "[fake]\n", golden=None)
+    add_scene(pytester, fakes, "old", "[fake]\n", golden="stale")
+    add_scene(pytester, fakes, "boom", "[fake]\nraise = true\n")
+    add_scene(pytester, fakes, "typo", "[compare.book]\nssimm = 0.9\n")
+    res = pytester.runpytest_inprocess()
+    assert res.ret == pytest.ExitCode.TESTS_FAILED
+    out = res.stdout.str()
+    assert "bright [book]: FAIL against its golden" in out and "mean_abs_error" in out
+    assert "python -m reference render nogolden" in out
+    assert "old [book]: STALE golden" in out and "--stale" in out and "would pass" in out
+    assert "renderer exploded" in out
+    assert "ssimm: unknown key" in out and "Did you mean 'ssim'" in out
+    status = {(r["scene"], r["pass"]): r["status"] for r in results(pytester)["comparisons"]}
+    assert status[("bright", "book")] == "fail" and status[("bright", "gbuffer")] == "pass"
+    assert status[("nogolden", "book")] == "missing" and status[("old", "gbuffer")] == "stale"
+    assert status[("boom", "book")] == "error" and status[("typo", "book")] == "error"
+    index = (pytester.path / "reports" / "index.html").read_text()
+    assert index.count('data-status="fail"') == 1 and "failures only" in index
+
+
+def test_a_session_that_compares_nothing_fails(project):
+    pytester, _ = project
+    pytester.makepyfile(test_other="def test_x():\n    pass\n")
+    res = pytester.runpytest_inprocess()                     # scenes folder is empty
+    assert res.ret == pytest.ExitCode.TESTS_FAILED
+    res.stdout.fnmatch_lines(["*FAILED: no scene fixture (*.toml) in *scenes*nothing was compared*"])
+
+
+def test_deselecting_every_golden_test_on_purpose_passes_and_says_so(project):
+    pytester, fakes = project
+    add_scene(pytester, fakes, "alpha", "[fake]\n")
+    pytester.makepyfile(test_other="def test_x():\n    pass\n")
+    res = pytester.runpytest_inprocess("-k", "test_x")
+    assert res.ret == pytest.ExitCode.OK
+    res.stdout.fnmatch_lines(["*Nothing was compared: all golden tests of the 1 fixtures were deselected*"])
+    res = pytester.runpytest_inprocess("test_other.py")     # scenes folder not in the run
+    assert res.ret == pytest.ExitCode.OK
+    res.stdout.fnmatch_lines(["*Golden comparisons were not collected*"])
+
+
+def test_k_selects_scenes_and_passes(project):
+    pytester, fakes = project
+    add_scene(pytester, fakes, "teapot_phong", "[fake]\n")
+    add_scene(pytester, fakes, "sphere", "[fake]\n")
+    res = pytester.runpytest_inprocess("-k", "teapot", "--collect-only", "-q")
+    res.stdout.fnmatch_lines(["*test_golden?teapot_phong-gbuffer?", "*test_golden?teapot_phong-book?"])
+    assert "sphere" not in res.stdout.str()
+    res = pytester.runpytest_inprocess("-k", "book")
+    res.assert_outcomes(passed=2)
+
+
+def test_chapters_page_counts_per_chapter(project):
+    pytester, fakes = project
+    add_scene(pytester, fakes, "alpha", "[fake]\n")
+    chapters = pytester.mkpydir("chapters")
+    (chapters / "test_ch05_vectors.py").write_text(
+        "def test_ok():\n    pass\n\ndef test_broken():\n    assert 1 == 2\n")
+    (chapters / "test_ch12_planes.py").write_text("def test_plane():\n    pass\n")
+    res = pytester.runpytest_inprocess()
+    res.assert_outcomes(passed=4, failed=1)
+    page = (pytester.path / "reports" / "chapters.html").read_text()
+    assert "chapter 5" in page and "chapter 12" in page and "test_broken" in page
+    groups = {t["nodeid"]: t["outcome"] for t in results(pytester)["tests"]}
+    assert groups["chapters/test_ch05_vectors.py::test_broken"] == "failed"
+
+
+def test_xdist_workers_merge_into_one_report(project):
+    pytester, fakes = project
+    for name in ("a", "b", "c", "d"):
+        add_scene(pytester, fakes, name, f"[fake]\nbrightness = {0.3 + 0.1 * 'abcd'.index(name)}\n")
+    res = pytester.runpytest_subprocess("-n", "2")
+    res.assert_outcomes(passed=8)
+    data = results(pytester)
+    assert len(data["comparisons"]) == 8 and data["session"]["workers"] == 2
+    assert {r["worker"] for r in data["comparisons"]} == {"gw0", "gw1"}
+    assert {(r["scene"], r["pass"]) for r in data["comparisons"]} == {
+        (s, p) for s in "abcd" for p in ("gbuffer", "book")}
+    renders = (pytester.path / "renders.log").read_text().split()
+    assert sorted(set(renders)) == list("abcd")
+    index = (pytester.path / "reports" / "index.html").read_text()
+    assert index.count('class="row"') == 8 and "merged from 2 xdist workers" in index
+    assert not (pytester.path / "reports" / ".parts").exists()       # parts merged, then removed
