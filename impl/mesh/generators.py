@@ -46,6 +46,16 @@ def _grid_indices(columns, rows):
     return np.stack([a, b, c, a, c, d], 1).reshape(-1, 3).astype(np.int32)
 
 
+def _close_seam(values, columns, rows, along_v=False):
+    """Make the u = 1 column (or v = 1 row) bit-identical to u = 0 (v = 0): exact seams."""
+    grid = values.reshape(rows + 1, columns + 1, -1)
+    if along_v:
+        grid[-1] = grid[0]
+    else:
+        grid[:, -1] = grid[:, 0]
+    return grid.reshape(values.shape)
+
+
 def _uv_grid(columns, rows):
     u, v = np.meshgrid(np.linspace(0, 1, columns + 1), np.linspace(0, 1, rows + 1), indexing="xy")
     return u.ravel(), v.ravel()
@@ -103,6 +113,7 @@ def uv_sphere(radius=1.0, rings=16, segments=32):
     # Pole rows: exact poles with the normal straight up / down.
     normals[v == 0] = [0, 1, 0]
     normals[v == 1] = [0, -1, 0]
+    normals = _close_seam(normals, segments, rings)
     positions = radius * normals
     return _drop_degenerate(TriMesh(positions, _grid_indices(segments, rings), normals, np.stack([u, v], 1)))
 
@@ -143,7 +154,7 @@ def cylinder(radius=1.0, height=2.0, segments=32):
     _positive("segments", segments, integer=True, minimum=3)
     u, v = _uv_grid(segments, 1)
     phi = 2 * np.pi * u
-    normals = np.stack([np.cos(phi), np.zeros_like(phi), np.sin(phi)], 1)
+    normals = _close_seam(np.stack([np.cos(phi), np.zeros_like(phi), np.sin(phi)], 1), segments, 1)
     positions = normals * radius + np.stack([0 * u, height / 2 - v * height, 0 * u], 1)
     side = (positions, normals, np.stack([u, v], 1), _grid_indices(segments, 1))
     return _merge([side, _disc(height / 2, radius, segments, True), _disc(-height / 2, radius, segments, False)])
@@ -163,9 +174,11 @@ def cone(radius=1.0, height=2.0, segments=32):
         return np.stack([height * np.cos(phi), np.full_like(phi, radius), height * np.sin(phi)], 1) / slant
 
     base = np.stack([radius * np.cos(phi_base), np.full_like(phi_base, -height / 2), radius * np.sin(phi_base)], 1)
+    base[-1] = base[0]
     apex = np.tile([0.0, height / 2, 0.0], (segments, 1))
     positions = np.vstack([apex, base])
     normals = np.vstack([slant_normal(phi_apex), slant_normal(phi_base)])
+    normals[-1] = normals[segments]
     uvs = np.vstack([np.stack([(k[:-1] + 0.5) / segments, np.zeros(segments)], 1),
                      np.stack([k / segments, np.ones(segments + 1)], 1)])
     s = np.arange(segments)
@@ -182,7 +195,8 @@ def torus(major_radius=1.0, minor_radius=0.25, major_segments=32, minor_segments
     u, v = _uv_grid(major_segments, minor_segments)
     phi, psi = 2 * np.pi * u, np.pi / 2 - 2 * np.pi * v
     normals = np.stack([np.cos(psi) * np.cos(phi), np.sin(psi), np.cos(psi) * np.sin(phi)], 1)
-    ring = np.stack([np.cos(phi), 0 * phi, np.sin(phi)], 1) * major_radius
+    normals = _close_seam(_close_seam(normals, major_segments, minor_segments), major_segments, minor_segments, True)
+    ring = _close_seam(np.stack([np.cos(phi), 0 * phi, np.sin(phi)], 1) * major_radius, major_segments, minor_segments)
     positions = ring + minor_radius * normals
     return TriMesh(positions, _grid_indices(major_segments, minor_segments), normals, np.stack([u, v], 1))
 
@@ -272,6 +286,7 @@ def teapot(subdivisions=8):
     indices = indices[:, ::-1]
     tolerance = 1e-9 * np.ptp(positions, axis=0).max()
     by_position = weld_map(positions, tolerance)
+    positions = positions[by_position]                       # seam copies bit-identical: no cracks
     welded = by_position[indices]
     area2 = np.linalg.norm(face_cross(positions, welded), axis=1)
     distinct = (welded[:, 0] != welded[:, 1]) & (welded[:, 1] != welded[:, 2]) & (welded[:, 0] != welded[:, 2])

@@ -25,23 +25,28 @@ def _as_triangles(indices):
     return array.astype(np.int64)
 
 
-def strip_triangles_all(strip):
-    """Every triangle of a strip, parity-corrected, degenerate ones included ``(N-2, 3)``."""
+def strip_triangles_all(strip, parity=0):
+    """Every triangle of a strip, parity-corrected, degenerate ones included ``(N-2, 3)``.
+
+    ``parity=1`` is for platforms that let the first triangle be counter-clockwise-listed.
+    """
     s = _as_index_vector("strip", strip)
+    if parity not in (0, 1):
+        raise ValueError(f"parity: expected 0 (first triangle clockwise) or 1, got {parity!r}")
     if len(s) < 3:
         return np.zeros((0, 3), dtype=np.int32)
     k = np.arange(len(s) - 2)
-    odd = (k % 2 == 1)
+    odd = (k % 2 == 1 - parity)
     first = np.where(odd, s[k + 1], s[k])
     second = np.where(odd, s[k], s[k + 1])
     return np.stack([first, second, s[k + 2]], 1).astype(np.int32)
 
 
-def strip_to_triangles(strip, skip=None):
+def strip_to_triangles(strip, skip=None, parity=0):
     """Decode a strip into clockwise triangles ``(F, 3) int32`` (swap/parity rule),
     dropping degenerate joins; ``skip`` (bool per strip vertex) is the "don't draw" flag:
     the triangle that ends on a flagged vertex is not drawn (fig. 14.6)."""
-    triangles = strip_triangles_all(strip)
+    triangles = strip_triangles_all(strip, parity)
     keep = ((triangles[:, 0] != triangles[:, 1]) & (triangles[:, 1] != triangles[:, 2])
             & (triangles[:, 0] != triangles[:, 2]))
     if skip is not None:
