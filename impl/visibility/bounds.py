@@ -11,24 +11,34 @@ import numpy as np
 from impl.math.euler import object_to_inertial_matrix
 from impl.math.quaternion import to_matrix
 
-__all__ = ["object_rotation", "world_vertices", "object_boxes", "empty_boxes"]
+__all__ = ["object_rotations", "object_rotation", "world_vertices", "object_boxes", "empty_boxes"]
+
+
+def object_rotations(objects) -> np.ndarray:
+    """``(N, 3, 3)`` object->world rotations of scene objects (heading-pitch-bank, eq. 10.22, or a
+    quaternion, eq. 10.23; identity when neither is set), computed in two batched calls."""
+    rotations = np.broadcast_to(np.eye(3), (len(objects), 3, 3)).copy()
+    euler = [k for k, o in enumerate(objects) if o.quaternion is None and o.orientation is not None]
+    quats = [k for k, o in enumerate(objects) if o.quaternion is not None]
+    if euler:
+        hpb = np.radians(np.array([objects[k].orientation for k in euler], float))
+        rotations[euler] = object_to_inertial_matrix(hpb[:, 0], hpb[:, 1], hpb[:, 2])
+    if quats:
+        q = np.array([objects[k].quaternion for k in quats], float)
+        rotations[quats] = to_matrix(q / np.linalg.norm(q, axis=1, keepdims=True))
+    return rotations
 
 
 def object_rotation(obj) -> np.ndarray:
-    """The 3x3 object->world rotation of a scene object (heading-pitch-bank or quaternion)."""
-    if obj.quaternion is not None:
-        q = np.asarray(obj.quaternion, float)
-        return np.asarray(to_matrix(q / np.linalg.norm(q)), float)
-    if obj.orientation is not None:
-        heading, pitch, bank = np.radians(np.asarray(obj.orientation, float))
-        return np.asarray(object_to_inertial_matrix(heading, pitch, bank), float)
-    return np.eye(3)
+    """The 3x3 object->world rotation of one scene object."""
+    return object_rotations([obj])[0]
 
 
-def world_vertices(obj) -> np.ndarray:
-    """``(V, 3)`` world-space vertex positions of a scene object."""
+def world_vertices(obj, rotation=None) -> np.ndarray:
+    """``(V, 3)`` world-space vertex positions of a scene object (``rotation``: precomputed)."""
+    rotation = object_rotation(obj) if rotation is None else rotation
     positions = np.asarray(obj.positions, float) * np.asarray(obj.scale, float)
-    return positions @ object_rotation(obj) + np.asarray(obj.position, float)
+    return positions @ rotation + np.asarray(obj.position, float)
 
 
 def empty_boxes(count: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -40,8 +50,9 @@ def object_boxes(objects) -> tuple[np.ndarray, np.ndarray]:
     """World-space AABBs ``(N, 3), (N, 3)`` of a sequence of scene objects. An object without
     vertices gets an empty box (min > max), which every culling test rejects."""
     box_min, box_max = empty_boxes(len(objects))
+    rotations = object_rotations(objects)
     for k, obj in enumerate(objects):
         if len(obj.positions):
-            verts = world_vertices(obj)
+            verts = world_vertices(obj, rotations[k])
             box_min[k], box_max[k] = verts.min(axis=0), verts.max(axis=0)
     return box_min, box_max

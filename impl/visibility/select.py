@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .bounds import object_boxes, object_rotation, world_vertices
+from .bounds import object_boxes, object_rotations, world_vertices
 from .frustum import boxes_visible, frustum_corners, spheres_visible
 from .grid import Grid
 from .object_bsp import ObjectBSP
@@ -134,8 +134,9 @@ def select_objects(scene, **overrides) -> Selection:
         normals = params.get("normals", "axes")
         if normals not in ("axes", "boxes"):
             raise ValueError(f"[visibility] normals: expected 'axes' or 'boxes', got {normals!r}")
-        frames = [object_rotation(o) for o in scene.objects] if normals == "boxes" else None
-        bsp = ObjectBSP([world_vertices(o) for o in scene.objects], frames=frames,
+        rotations = object_rotations(scene.objects)
+        bsp = ObjectBSP([world_vertices(o, r) for o, r in zip(scene.objects, rotations)],
+                        frames=list(rotations) if normals == "boxes" else None,
                         max_objects=int(params.get("max_objects", 2)),
                         max_depth=int(params.get("max_depth", 16)),
                         w_split=float(params.get("w_split", 3.0)),
