@@ -151,6 +151,7 @@ def canonize(heading, pitch=None, bank=None, gimbal_tolerance=None):
     ``default_gimbal_tolerance`` so the orientation is kept to working precision.
     """
     h, p, b = _hpb(heading, pitch, bank)
+    dtype = np.result_type(h, p, b)
     tol = _tol(h, gimbal_tolerance)
     p = wrap_canonical(p)
     up = p > np.pi / 2
@@ -163,7 +164,7 @@ def canonize(heading, pitch=None, bank=None, gimbal_tolerance=None):
     h = np.where(lock, h - np.sign(p) * b, h)
     b = np.where(lock, 0, b)
     out = np.stack(np.broadcast_arrays(wrap_canonical(h), p, wrap_canonical(b)), axis=-1)
-    return out.astype(h.dtype, copy=False)
+    return out.astype(dtype, copy=False)
 
 
 def is_canonical(heading, pitch=None, bank=None, gimbal_tolerance=None):
