@@ -1,0 +1,152 @@
+"""Golden files: contract F layout and meta.json, staleness, atomic writes, the CLI (--check),
+and the scalar_rgb fallback (in a subprocess: the variant is chosen once per process)."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import refscenes as rs
+from reference import goldens
+from reference.render_golden import render_scene, write_scene_golden
+
+REPO = Path(__file__).resolve().parents[2]
+HERE = Path(__file__).resolve().parent
+
+
+def small_scene(name="tiny", salt="", pbr=None):
+    tex = rs.texture(np.random.default_rng(0).random((4, 4, 3)), "bilinear")
+    return rs.scene(name, [rs.obj("wall", rs.quad_xy(8, z=2.0), mat=rs.material((1, 1, 1), texture=tex)),
+                           rs.obj("cube", rs.cube(1.0), orientation=(30, 20, 0), cull="front",
+                                  mat=rs.material((0.2, 0.6, 0.9), specular=(0.5, 0.5, 0.5), shininess=16)),
+                           rs.obj("glass", rs.quad_xy(1.0, z=-1.0), position=(0.8, 0.5, 0),
+                                  mat=rs.material((1, 0, 0), opacity=0.4))],
+                    lights=[rs.directional((0.3, -0.5, 1.0)), rs.point((1, 1, -2), (2, 2, 2))],
+                    ambient=(0.1, 0.1, 0.1), cam=rs.camera((0, 0, -4)), width=32, height=24, ssaa=2,
+                    salt=salt, pbr=pbr)
+
+
+def pbr_scene(name="tiny_pbr"):
+    return rs.scene(name, [rs.obj("ball", rs.sphere(1.0, 12, 24), mat=rs.material((0.8, 0.5, 0.2)))],
+                    lights=[rs.directional((1, -1, 1))], cam=rs.camera((0, 0, -4)), width=24, height=18,
+                    pbr=rs.Pbr("direct", 32, 2))
+
+
+def test_golden_round_trip_meta_and_status(tmp_path):
+    sc = small_scene()
+    rendered = render_scene(sc)
+    write_scene_golden(sc, rendered, tmp_path, "python -m reference render tiny")
+    g = goldens.read_golden("tiny", tmp_path)
+    assert g.exists and g.pbr is None and g.pbr_variance is None
+    for key, arr in rendered.gbuffer.items():
+        assert g.gbuffer[key].dtype == arr.dtype and np.array_equal(g.gbuffer[key], arr), key
+    assert g.book.dtype == np.float32 and np.array_equal(g.book, rendered.book)
+    meta = json.loads((tmp_path / "tiny" / "meta.json").read_text())
+    for key in ("scene_sha256", "mitsuba_version", "drjit_version", "variant", "sampler", "spp", "filter",
+                "width", "height", "command", "timings_s"):
+        assert key in meta, key
+    assert meta["mitsuba_version"] == "3.9.1" and meta["spp"] == 4 and (meta["width"], meta["height"]) == (32, 24)
+    assert (tmp_path / "tiny" / "preview.png").stat().st_size > 100
+    assert goldens.golden_status(sc, tmp_path) == "ok"
+    assert goldens.golden_status(small_scene(salt="edited"), tmp_path) == "stale"
+    assert goldens.golden_status(small_scene("other"), tmp_path) == "missing"
+    missing = goldens.read_golden("other", tmp_path)
+    assert not missing.exists and missing.gbuffer is None and missing.book is None
+
+
+def test_pbr_golden_has_mean_and_variance_and_is_stale_without_them(tmp_path):
+    sc = pbr_scene()
+    rendered = render_scene(sc)
+    write_scene_golden(sc, rendered, tmp_path, "test")
+    g = goldens.read_golden(sc.name, tmp_path)
+    assert g.pbr.shape == (18, 24, 3) and g.pbr_variance.shape == (18, 24, 3)
+    assert g.meta["pbr"]["spp"] >= 32 and g.meta["pbr"]["sampler"] == "independent"
+    assert goldens.golden_status(sc, tmp_path) == "ok"
+    (tmp_path / sc.name / "pbr_variance.exr").unlink()
+    assert goldens.golden_status(sc, tmp_path) == "stale"
+
+
+def test_an_interrupted_write_leaves_the_previous_golden(tmp_path, monkeypatch):
+    sc = small_scene()
+    rendered = render_scene(sc)
+    write_scene_golden(sc, rendered, tmp_path, "first")
+    before = {p.name: p.read_bytes() for p in (tmp_path / "tiny").iterdir()}
+    calls = []
+
+    def failing_write(path, rgb):          # dies after gbuffer.exr was written into the temp folder
+        calls.append(path)
+        raise KeyboardInterrupt("simulated interruption")
+    monkeypatch.setattr(goldens, "write_rgb_exr", failing_write)
+    with pytest.raises(KeyboardInterrupt):
+        write_scene_golden(sc, rendered, tmp_path, "second")
+    assert calls and calls[0].parent != tmp_path / "tiny"       # it was writing elsewhere
+    after = {p.name: p.read_bytes() for p in (tmp_path / "tiny").iterdir()}
+    assert after == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["tiny"]
+
+
+def test_leftovers_of_an_interrupted_swap_are_restored_or_removed(tmp_path):
+    (tmp_path / ".a.tmp-1234").mkdir()
+    (tmp_path / ".b.old-99").mkdir()          # interrupted between the two renames
+    (tmp_path / ".b.old-99" / "meta.json").write_text("{}")
+    goldens.remove_leftovers(tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["b"]
+    assert (tmp_path / "b" / "meta.json").exists()
+
+
+def _run(args, **kw):
+    env = dict(os.environ, PYTHONPATH=f"{REPO}{os.pathsep}{HERE}")
+    return subprocess.run([sys.executable, *args], cwd=REPO, env=env, capture_output=True, text=True,
+                          timeout=300, **kw)
+
+
+def test_cli_renders_then_check_passes_and_detects_a_change(tmp_path):
+    name = "ch15_sphere_lit"
+    if not (REPO / "tests" / "scenes" / f"{name}.toml").exists():
+        pytest.skip(f"fixture {name} not present")
+    out = _run(["-m", "reference", "render", name, "--root", str(tmp_path)])
+    assert out.returncode == 0, out.stderr
+    assert f"wrote 1 golden(s) in {tmp_path}" in out.stdout and name in out.stdout
+    assert "1/1" in out.stderr                 # the progress bar
+    check = _run(["-m", "reference", "render", name, "--root", str(tmp_path), "--check"])
+    assert check.returncode == 0, check.stdout + check.stderr
+    book = tmp_path / name / "book.exr"
+    img = goldens.read_rgb_exr(book)
+    img[10, 10] += 0.01
+    goldens.write_rgb_exr(book, img)
+    stamp = book.read_bytes()
+    check = _run(["-m", "reference", "render", name, "--root", str(tmp_path), "--check"])
+    assert check.returncode == 1 and "DIFFERS: book=0.01" in check.stdout
+    assert book.read_bytes() == stamp           # --check writes nothing
+    bad = _run(["-m", "reference", "render", "no_such_scene", "--root", str(tmp_path)])
+    assert bad.returncode != 0 and "unknown fixture" in bad.stderr
+
+
+SCALAR_SCRIPT = """
+import sys, numpy as np, warnings
+from reference.variant import mitsuba, chosen_variant
+mitsuba("scalar_rgb")
+from test_reference_goldens import small_scene
+from reference.render_golden import render_scene
+r = render_scene(small_scene())
+np.savez(sys.argv[1], book=r.book, variant=chosen_variant(), **r.gbuffer)
+"""
+
+
+def test_scalar_fallback_renders_the_same_images(tmp_path):
+    """scalar_rgb (per-ray Python loop) vs llvm_ad_rgb (vectorised): same hits, same book
+    colours (float32 ray casts in both: 1e-5), including culling, textures and blending."""
+    out = _run(["-c", SCALAR_SCRIPT, str(tmp_path / "scalar.npz")])
+    assert out.returncode == 0, out.stderr
+    scalar = np.load(tmp_path / "scalar.npz")
+    assert str(scalar["variant"]) == "scalar_rgb"
+    ours = render_scene(small_scene())
+    for key in ("object_id", "triangle_id"):
+        assert np.mean(scalar[key] != ours.gbuffer[key]) < 0.002, key
+    same = scalar["object_id"] == ours.gbuffer["object_id"]
+    np.testing.assert_allclose(scalar["depth"][same], ours.gbuffer["depth"][same], rtol=1e-5)
+    close = np.isclose(scalar["book"], ours.book, atol=1e-5).all(axis=-1)
+    assert close.mean() > 0.995
