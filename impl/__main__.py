@@ -38,6 +38,8 @@ def main(argv=None) -> int:
                      f"pass e.g. -o out.png")
     if not args.output.parent.exists():
         return _fail(f"output folder {str(args.output.parent)!r} does not exist; create it first")
+    if args.ssaa is not None and not 1 <= args.ssaa <= 8:
+        return _fail(f"--ssaa: expected an integer in 1..8, got {args.ssaa}; pass e.g. --ssaa 4")
     if not args.scene.is_file():
         return _fail(f"scene {str(args.scene)!r}: no such file; pass a fixture such as "
                      f"tests/scenes/ch15_sphere_lit.toml")
