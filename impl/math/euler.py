@@ -63,14 +63,14 @@ def object_to_inertial_matrix(heading, pitch=None, bank=None):
 
 def _angles_from(sp, cp_a, cp_b, h_y, h_x, b_y, b_x, g_y, g_x, tol):
     """Shared body of 10.6.2 and 10.6.6: pitch = atan2(sp, cos p) (no asin/clamp needed),
-    heading and bank by atan2; where cos p <= tol (gimbal lock) bank = 0 and the heading
-    comes from the gimbal pair (g_y, g_x)."""
+    heading and bank by atan2 (then -pi -> pi); where cos p <= tol (gimbal lock) bank = 0 and
+    the heading comes from the gimbal pair (g_y, g_x)."""
     cp = np.hypot(cp_a, cp_b)
     lock = cp <= tol
     pitch = np.where(lock, np.copysign(np.pi / 2, sp), np.arctan2(sp, cp))
-    heading = np.where(lock, np.arctan2(g_y + 0.0, g_x), np.arctan2(h_y + 0.0, h_x))
-    bank = np.where(lock, 0.0, np.arctan2(b_y + 0.0, b_x))
-    out = np.stack([wrap_canonical(heading), pitch, bank], axis=-1)
+    heading = np.where(lock, np.arctan2(g_y, g_x), np.arctan2(h_y, h_x))
+    bank = np.where(lock, 0.0, np.arctan2(b_y, b_x))
+    out = np.stack([wrap_canonical(heading), pitch, wrap_canonical(bank)], axis=-1)
     return out.astype(sp.dtype, copy=False)
 
 
@@ -171,7 +171,8 @@ def is_canonical(heading, pitch=None, bank=None, gimbal_tolerance=None):
     """Mask: heading, bank in (-pi, pi], pitch in [-pi/2, pi/2], bank = 0 at gimbal lock."""
     h, p, b = _hpb(heading, pitch, bank)
     tol = _tol(h, gimbal_tolerance)
-    ok = (h > -np.pi) & (h <= np.pi) & (b > -np.pi) & (b <= np.pi) & (np.abs(p) <= np.pi / 2)
+    pi = np.asarray(np.pi, dtype=h.dtype)
+    ok = (h > -pi) & (h <= pi) & (b > -pi) & (b <= pi) & (np.abs(p) <= pi / 2)
     return ok & ((np.abs(p) <= np.pi / 2 - tol) | (b == 0))
 
 

@@ -24,14 +24,21 @@ BOOK_CANONIZE_TOLERANCE = 1e-4            # Listing 11.3: |pitch| > pi/2 - 1e-4 
 
 def _wrap(t):
     """t + k 2 pi in (-pi, pi]."""
-    return _PI - ((_PI - t) % _TWO_PI)
+    r = _PI - ((_PI - t) % _TWO_PI)
+    return _PI if r <= -_PI else r
+
+
+def _atan2(y, x):
+    """atan2 in (-pi, pi]: -pi (from y = -0.0 or a tiny negative y) becomes pi."""
+    a = math.atan2(y, x)
+    return _PI if a <= -_PI else a
 
 
 def _angles(sp, cp_a, cp_b, h_y, h_x, b_y, b_x, g_y, g_x):
     cp = math.hypot(cp_a, cp_b)
     if cp <= _GIMBAL:
-        return _new(math.atan2(g_y + 0.0, g_x), math.copysign(_HALF_PI, sp), 0.0)
-    return _new(math.atan2(h_y + 0.0, h_x), math.atan2(sp, cp), math.atan2(b_y + 0.0, b_x))
+        return _new(_atan2(g_y, g_x), math.copysign(_HALF_PI, sp), 0.0)
+    return _new(_atan2(h_y, h_x), math.atan2(sp, cp), _atan2(b_y, b_x))
 
 
 class EulerAngles:

@@ -27,7 +27,9 @@ def wrap_pi(theta):
 def wrap_canonical(theta):
     """theta + k 2 pi in (-pi, pi]: the range of returned canonical heading and bank (atan2's)."""
     theta = as_float(theta)
-    return K_PI - np.mod(K_PI - theta, K_2PI)
+    out = K_PI - np.mod(K_PI - theta, K_2PI)
+    pi = np.asarray(np.pi, dtype=out.dtype)          # pi rounded to the dtype
+    return np.where(out <= -pi, pi, out).astype(out.dtype, copy=False)
 
 
 def safe_acos(x):
