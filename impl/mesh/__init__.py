@@ -16,7 +16,7 @@ from .strips import fan_to_triangles, join_strips, strip_to_triangles, triangles
 from .topology import check_topology, euler_characteristic, is_closed, is_consistently_wound
 from .trimesh import TriMesh
 from .vertex_cache import optimize_triangle_order, simulate_fifo_cache
-from .weld import detach, weld
+from .weld import detach  # weld() itself: ``from impl.mesh.weld import weld`` (the module keeps its name)
 
 __all__ = [
     "GENERATORS", "EditTriMesh", "Material", "OptimizationParameters", "Tri", "TriMesh", "Vert", "Vertex",
@@ -24,5 +24,5 @@ __all__ = [
     "face_normals", "fan_to_triangles", "icosphere", "is_closed", "is_consistently_wound", "join_strips",
     "load_pyvista_example", "optimize_triangle_order", "plane", "quad", "read_mesh", "simulate_fifo_cache",
     "strip_to_triangles", "teapot", "torus", "triangles_to_fan", "triangles_to_strip", "triangles_to_strips",
-    "uv_sphere", "vertex_normals", "vertex_split", "weld", "write_mesh",
+    "uv_sphere", "vertex_normals", "vertex_split", "write_mesh",
 ]
