@@ -61,15 +61,19 @@ def object_to_inertial_matrix(heading, pitch=None, bank=None):
     return _euler_matrix(heading, pitch, bank, True)
 
 
-def _angles_from(sp, cp_a, cp_b, h_y, h_x, b_y, b_x, g_y, g_x, tol):
-    """Shared body of 10.6.2 and 10.6.6: pitch = atan2(sp, cos p) (no asin/clamp needed),
-    heading and bank by atan2 (then -pi -> pi); where cos p <= tol (gimbal lock) bank = 0 and
-    the heading comes from the gimbal pair (g_y, g_x)."""
-    cp = np.hypot(cp_a, cp_b)
+def _angles_from(sp, a21, a22, a11, a12, a31, a32, tol):
+    """Shared body of 10.6.2 and 10.6.6, written for the inertial->object layout (pass the
+    transposed entries for object->inertial): pitch = atan2(sp, cos p) with cos p =
+    hypot(m21, m22) (no asin, no clamp); bank = atan2(m21, m22), or 0 where cos p <= tol
+    (gimbal lock); then the heading from the full-size entries given that bank,
+    cos h = cb m11 - sb m12 and sin h = -(cb m31 - sb m32), so h and b stay consistent near
+    gimbal lock (at b = 0 this is the book's gimbal formula h = atan2(-m31, m11))."""
+    cp = np.hypot(a21, a22)
     lock = cp <= tol
     pitch = np.where(lock, np.copysign(np.pi / 2, sp), np.arctan2(sp, cp))
-    heading = np.where(lock, np.arctan2(g_y, g_x), np.arctan2(h_y, h_x))
-    bank = np.where(lock, 0.0, np.arctan2(b_y, b_x))
+    bank = np.where(lock, 0.0, np.arctan2(a21, a22))
+    sb, cb = np.sin(bank), np.cos(bank)
+    heading = np.arctan2(sb * a32 - cb * a31, cb * a11 - sb * a12)
     out = np.stack([wrap_canonical(heading), pitch, wrap_canonical(bank)], axis=-1)
     return out.astype(sp.dtype, copy=False)
 
@@ -79,12 +83,13 @@ def _tol(x, tol):
 
 
 def from_inertial_to_object_matrix(m, gimbal_tolerance=None):
-    """Canonical Euler angles of an inertial->object rotation matrix (10.6.2, Listing 10.3 fixed:
-    the gimbal test is on |sin p|, here on cos p = hypot(m21, m22) <= tolerance)."""
+    """Canonical Euler angles of an inertial->object rotation matrix (10.6.2; Listing 10.3
+    fixed: its gimbal test lacks fabs, here the test is cos p <= tolerance). Orthogonality is
+    assumed; near gimbal lock the orientation is kept to rounding (h follows from b)."""
     m = check_trailing(as_float(m), (3, 3), "m")
     g = lambda i, j: m[..., i - 1, j - 1]
-    return _angles_from(-g(2, 3), g(2, 1), g(2, 2), g(1, 3), g(3, 3), g(2, 1), g(2, 2),
-                        -g(3, 1), g(1, 1), _tol(m, gimbal_tolerance))
+    return _angles_from(-g(2, 3), g(2, 1), g(2, 2), g(1, 1), g(1, 2), g(3, 1), g(3, 2),
+                        _tol(m, gimbal_tolerance))
 
 
 def from_object_to_inertial_matrix(m, gimbal_tolerance=None):
@@ -92,8 +97,8 @@ def from_object_to_inertial_matrix(m, gimbal_tolerance=None):
     p = asin(-m32), h = atan2(m31, m33), b = atan2(m12, m22); gimbal: h = atan2(-m13, m11)."""
     m = check_trailing(as_float(m), (3, 3), "m")
     g = lambda i, j: m[..., i - 1, j - 1]
-    return _angles_from(-g(3, 2), g(1, 2), g(2, 2), g(3, 1), g(3, 3), g(1, 2), g(2, 2),
-                        -g(1, 3), g(1, 1), _tol(m, gimbal_tolerance))
+    return _angles_from(-g(3, 2), g(1, 2), g(2, 2), g(1, 1), g(2, 1), g(1, 3), g(2, 3),
+                        _tol(m, gimbal_tolerance))
 
 
 def _half(heading, pitch, bank):
@@ -116,29 +121,29 @@ def inertial_to_object_quaternion(heading, pitch=None, bank=None):
                      ch * sp * sb - sh * cp * cb, sh * sp * cb - ch * cp * sb], axis=-1)
 
 
-def from_inertial_to_object_quaternion(q, gimbal_tolerance=None):
-    """Canonical Euler angles of q_inertial->object (10.6.6, Listing 10.5 made exact).
-
-    sin p = -2(yz + wx), h = atan2(xz - wy, 1/2 - x^2 - y^2), b = atan2(xy - wz, 1/2 - x^2 - z^2);
-    gimbal: h = atan2(-xz - wy, 1/2 - y^2 - z^2). The listing's ``|sp| > 0.9999`` branch with
-    p = (pi/2) sp is replaced by atan2 and a cos p test (the listing is off by up to 0.013 rad).
-    """
+def _matrix_entries(q, conjugate):
+    """The Eq 10.23 entries m11, m12, m21, m22, m23, m31, m32 of q (of q* when conjugate)."""
     q = check_trailing(as_float(q), (4,), "q")
     w, x, y, z = (q[..., i] for i in range(4))
-    m21, m22 = 2 * (x * y - w * z), 1 - 2 * (x * x + z * z)
-    return _angles_from(-2 * (y * z + w * x), m21, m22, x * z - w * y, 0.5 - x * x - y * y,
-                        x * y - w * z, 0.5 - x * x - z * z, -x * z - w * y, 0.5 - y * y - z * z,
-                        _tol(q, gimbal_tolerance))
+    if conjugate:
+        w = -w                       # q* rotates like [-w, v]: flips the signs of the w terms
+    return (1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * y - w * z),
+            1 - 2 * (x * x + z * z), 2 * (y * z + w * x), 2 * (x * z + w * y), 2 * (y * z - w * x)), q
+
+
+def from_inertial_to_object_quaternion(q, gimbal_tolerance=None):
+    """Canonical Euler angles of q_inertial->object (10.6.6, Listing 10.5 made exact):
+    sin p = -2(yz + wx), and the angles as for its matrix (Eq 10.23). The listing's
+    ``|sp| > 0.9999`` branch with p = (pi/2) sp is off by up to 0.013 rad; not used."""
+    (m11, m12, m21, m22, m23, m31, m32), q = _matrix_entries(q, False)
+    return _angles_from(-m23, m21, m22, m11, m12, m31, m32, _tol(q, gimbal_tolerance))
 
 
 def from_object_to_inertial_quaternion(q, gimbal_tolerance=None):
-    """Canonical Euler angles of q_object->inertial (10.6.6, Listing 10.6 made exact)."""
-    q = check_trailing(as_float(q), (4,), "q")
-    w, x, y, z = (q[..., i] for i in range(4))
-    m12, m22 = 2 * (x * y + w * z), 1 - 2 * (x * x + z * z)
-    return _angles_from(-2 * (y * z - w * x), m12, m22, x * z + w * y, 0.5 - x * x - y * y,
-                        x * y + w * z, 0.5 - x * x - z * z, -x * z + w * y, 0.5 - y * y - z * z,
-                        _tol(q, gimbal_tolerance))
+    """Canonical Euler angles of q_object->inertial (10.6.6, Listing 10.6 made exact):
+    q_inertial->object = q*, so sin p = -2(yz - wx)."""
+    (m11, m12, m21, m22, m23, m31, m32), q = _matrix_entries(q, True)
+    return _angles_from(-m23, m21, m22, m11, m12, m31, m32, _tol(q, gimbal_tolerance))
 
 
 def canonize(heading, pitch=None, bank=None, gimbal_tolerance=None):

@@ -34,11 +34,23 @@ def _atan2(y, x):
     return _PI if a <= -_PI else a
 
 
-def _angles(sp, cp_a, cp_b, h_y, h_x, b_y, b_x, g_y, g_x):
-    cp = math.hypot(cp_a, cp_b)
+def _angles(sp, a21, a22, a11, a12, a31, a32):
+    """As impl.math.euler._angles_from for one matrix (inertial->object layout)."""
+    cp = math.hypot(a21, a22)
     if cp <= _GIMBAL:
-        return _new(_atan2(g_y, g_x), math.copysign(_HALF_PI, sp), 0.0)
-    return _new(_atan2(h_y, h_x), math.atan2(sp, cp), _atan2(b_y, b_x))
+        pitch, bank, sb, cb = math.copysign(_HALF_PI, sp), 0.0, 0.0, 1.0
+    else:
+        pitch, bank = math.atan2(sp, cp), _atan2(a21, a22)
+        sb, cb = math.sin(bank), math.cos(bank)
+    return _new(_atan2(sb * a32 - cb * a31, cb * a11 - sb * a12), pitch, bank)
+
+
+def _from_quaternion(q, sign):
+    """Euler angles of the inertial->object quaternion [sign w, x, y, z] (Eq 10.23 entries)."""
+    w, x, y, z = sign * q.w, q.x, q.y, q.z
+    return _angles(-2 * (y * z + w * x), 2 * (x * y - w * z), 1 - 2 * (x * x + z * z),
+                   1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z + w * y),
+                   2 * (y * z - w * x))
 
 
 class EulerAngles:
@@ -99,31 +111,25 @@ class EulerAngles:
 
     @classmethod
     def from_object_to_inertial_quaternion(cls, q):
-        """From q_object->inertial (Listing 10.6): sp = -2(yz - wx)."""
-        w, x, y, z = q.w, q.x, q.y, q.z
-        return _angles(-2 * (y * z - w * x), 2 * (x * y + w * z), 1 - 2 * (x * x + z * z),
-                       x * z + w * y, 0.5 - x * x - y * y, x * y + w * z, 0.5 - x * x - z * z,
-                       -x * z + w * y, 0.5 - y * y - z * z)
+        """From q_object->inertial (Listing 10.6, exact): its conjugate is inertial->object."""
+        return _from_quaternion(q, -1.0)
 
     @classmethod
     def from_inertial_to_object_quaternion(cls, q):
-        """From q_inertial->object (Listing 10.5): sp = -2(yz + wx)."""
-        w, x, y, z = q.w, q.x, q.y, q.z
-        return _angles(-2 * (y * z + w * x), 2 * (x * y - w * z), 1 - 2 * (x * x + z * z),
-                       x * z - w * y, 0.5 - x * x - y * y, x * y - w * z, 0.5 - x * x - z * z,
-                       -x * z - w * y, 0.5 - y * y - z * z)
+        """From q_inertial->object (Listing 10.5, exact): sp = -2(yz + wx)."""
+        return _from_quaternion(q, 1.0)
 
     @classmethod
     def from_object_to_world_matrix(cls, m):
         """From a Matrix4x3 object->world (translation ignored, orthogonal 3x3 assumed):
-        sp = -m32, h = atan2(m31, m33), b = atan2(m12, m22); gimbal h = atan2(-m13, m11)."""
-        return _angles(-m.m32, m.m12, m.m22, m.m31, m.m33, m.m12, m.m22, -m.m13, m.m11)
+        sp = -m32, b = atan2(m12, m22), h from b; gimbal: b = 0, h = atan2(-m13, m11)."""
+        return _angles(-m.m32, m.m12, m.m22, m.m11, m.m21, m.m13, m.m23)
 
     @classmethod
     def from_world_to_object_matrix(cls, m):
-        """From a Matrix4x3 world->object: sp = -m23, h = atan2(m13, m33), b = atan2(m21, m22);
-        gimbal h = atan2(-m31, m11)."""
-        return _angles(-m.m23, m.m21, m.m22, m.m13, m.m33, m.m21, m.m22, -m.m31, m.m11)
+        """From a Matrix4x3 world->object: sp = -m23, b = atan2(m21, m22), h from b; gimbal:
+        b = 0, h = atan2(-m31, m11)."""
+        return _angles(-m.m23, m.m21, m.m22, m.m11, m.m12, m.m31, m.m32)
 
     @classmethod
     def from_rotation_matrix(cls, m):
