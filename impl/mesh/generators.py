@@ -15,11 +15,16 @@ from .trimesh import TriMesh
 from .weld import delete_degenerate_triangles, weld_map
 
 
-def _positive(name, value, integer=False, minimum=None):
-    ok = np.isfinite(value) and value > 0 if not integer else (
-        isinstance(value, (int, np.integer)) and value >= (minimum or 1))
+def _positive(name, value, integer=False, minimum=1):
+    """Check a size (finite > 0) or a count (integer >= minimum); return it."""
+    number = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
+    if integer:
+        ok = number and isinstance(value, (int, np.integer)) and value >= minimum
+        kind = f"an integer >= {minimum}"
+    else:
+        ok = number and np.isfinite(value) and value > 0
+        kind = "a finite number > 0"
     if not ok:
-        kind = f"an integer >= {minimum or 1}" if integer else "a finite number > 0"
         raise ValueError(f"{name}: expected {kind}, got {value!r}")
     return value
 
@@ -73,7 +78,10 @@ def quad(size=(1.0, 1.0)):
 def plane(size=(1.0, 1.0), segments=(1, 1)):
     """Grid in the XZ plane at y = 0, front face +y; u grows with +x, v with -z."""
     sx, sz = _pair("size", size)
-    nx, nz = (segments, segments) if np.ndim(segments) == 0 else tuple(segments)
+    pair = (segments, segments) if np.ndim(segments) == 0 else tuple(segments)
+    if len(pair) != 2:
+        raise ValueError(f"segments: expected an integer or a pair (nx, nz), got {segments!r}")
+    nx, nz = pair
     _positive("segments[0]", nx, integer=True)
     _positive("segments[1]", nz, integer=True)
     u, v = _uv_grid(nx, nz)
@@ -103,7 +111,8 @@ def box(size=1.0):
 
 def uv_sphere(radius=1.0, rings=16, segments=32):
     """Latitude-longitude sphere; v = 0 at the north pole (+y), u grows toward +x on the
-    -z side; a seam column of duplicated vertices at u = 0 / 1, one pole vertex per segment."""
+    -z side; a seam column of duplicated vertices at u = 0 / 1, one pole vertex per segment
+    (with the u of its triangle's middle)."""
     _positive("radius", radius)
     _positive("rings", rings, integer=True, minimum=2)
     _positive("segments", segments, integer=True, minimum=3)
@@ -115,6 +124,7 @@ def uv_sphere(radius=1.0, rings=16, segments=32):
     normals[v == 1] = [0, -1, 0]
     normals = _close_seam(normals, segments, rings)
     positions = radius * normals
+    u = np.where(v == 0, u + 0.5 / segments, np.where(v == 1, u - 0.5 / segments, u))
     return _drop_degenerate(TriMesh(positions, _grid_indices(segments, rings), normals, np.stack([u, v], 1)))
 
 

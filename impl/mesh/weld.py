@@ -80,6 +80,9 @@ def weld_map(positions, tolerance, *, uvs=None, normals=None, min_normal_cos=Non
         raise ValueError(f"tolerance: expected a finite number >= 0, got {tolerance!r}")
     if len(positions) == 0:
         return np.zeros(0, dtype=np.int64)
+    if not np.all(np.isfinite(positions)):
+        raise ValueError("weld: expected finite vertex positions, got NaN or infinity; "
+                         "remove or repair those vertices first")
     extent = float(np.ptp(positions, axis=0).max())
     cell_size = max(tolerance, extent * 1e-6, 1e-300)
     cell_of, order, starts, neighbours = _cell_neighbours(positions, cell_size)

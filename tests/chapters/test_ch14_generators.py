@@ -93,11 +93,17 @@ def test_uv_sphere_u_grows_toward_plus_x_on_the_side_facing_minus_z():
     assert np.all(np.diff(mesh.uvs[front][order, 0]) >= -1e-12)
     north = mesh.positions[:, 1] > 1 - 1e-12
     np.testing.assert_allclose(mesh.uvs[north, 1], 0.0)
+    # each pole vertex serves one triangle and takes the u of that triangle's middle
+    np.testing.assert_allclose(np.sort(mesh.uvs[north, 0]), (np.arange(16) + 0.5) / 16)
+    pole_triangles = mesh.indices[np.isin(mesh.indices, np.flatnonzero(north)).any(1)]
+    np.testing.assert_allclose(mesh.uvs[pole_triangles].mean(1)[:, 0], mesh.uvs[pole_triangles][:, :, 0].max(1) - 0.5 / 16)
 
 
 @pytest.mark.parametrize("make", [lambda: cylinder(segments=0), lambda: cone(radius=-1.0),
                                   lambda: torus(minor_segments=2.5), lambda: icosphere(subdivisions=-1),
-                                  lambda: box((1, 2)), lambda: plane(segments=(0, 1)), lambda: teapot_mesh(0)])
+                                  lambda: box((1, 2)), lambda: plane(segments=(0, 1)), lambda: teapot_mesh(0),
+                                  lambda: plane(segments=(1, 2, 3)), lambda: uv_sphere(radius="big"),
+                                  lambda: uv_sphere(rings=True)])
 def test_bad_parameters_raise_value_error_naming_them(make):
     with pytest.raises(ValueError, match="expected"):
         make()

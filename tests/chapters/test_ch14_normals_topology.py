@@ -169,3 +169,17 @@ def test_icosphere_and_sphere_are_clean_after_welding():
         # the unwelded uv seam shows up as duplicate vertices and open edges
         report = check_topology(mesh.positions, mesh.indices)
         assert len(report.duplicate_vertices) and len(report.open_edges)
+
+
+@settings(max_examples=40, deadline=None)
+@given(arrays(np.float64, (6, 3), elements=st.sampled_from([0.0, 1.0, 1e-12, -2.0])),
+       arrays(np.int64, (5, 3), elements=st.integers(0, 5)))
+def test_topology_and_weld_on_degenerate_meshes_report_instead_of_crashing(points, indices):
+    from impl.mesh.trimesh import TriMesh
+
+    report = check_topology(points, indices)
+    repeated = (indices[:, 0] == indices[:, 1]) | (indices[:, 1] == indices[:, 2]) | (indices[:, 0] == indices[:, 2])
+    assert set(np.flatnonzero(repeated)) <= set(report.degenerate_triangles.tolist())
+    welded = weld(TriMesh(points, indices), 1e-6)
+    assert check_topology(welded.positions, welded.indices).isolated_vertices.size == 0
+    assert all(len(set(t)) == 3 for t in welded.indices.tolist())
