@@ -7,7 +7,6 @@ returns ``kNoIntersection = 1e30``.
 
 import math
 
-import numpy as np
 from numba import njit
 
 # Culling modes of the ray-triangle kernels (contract D: "back" draws front faces only).

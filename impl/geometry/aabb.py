@@ -6,7 +6,7 @@ A box is empty when ``min > max`` on some axis (12.4.2, 13.20 ``isEmpty``).  The
 
 import numpy as np
 
-from ._arrays import as_float, as_point_list, as_vectors, dot
+from ._arrays import as_float, as_point_list, as_vectors
 
 __all__ = [
     "aabb_from_points",

@@ -7,7 +7,7 @@ direction and the length, and the ray ends at ``p0 + d``.  The variant with a un
 
 import numpy as np
 
-from ._arrays import as_float, as_vectors, safe_divide
+from ._arrays import as_float, safe_divide
 
 __all__ = [
     "ray_from_points",

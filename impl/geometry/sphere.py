@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ._arrays import as_float, as_point_list, as_vectors, dot
+from ._arrays import as_float, as_point_list, dot
 
 __all__ = [
     "diameter",
