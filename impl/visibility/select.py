@@ -10,9 +10,10 @@ exact_clipping true: boxes no single plane rejects are decided by clipping their
 volume         frustum: "box" (AABB outcodes, default) or "sphere" (world planes, 13.15)
 cell_size      grid: cell edge (default: the largest object extent, so every object fits one
                cell); ``axes`` = "xz" (default, 2D) or "xyz"; ``ring`` = 1 (neighbour margin)
+subdivision    quadtree/octree: "adaptive" (default: split nodes holding more than
+               ``max_objects`` = 8) or "fixed" (every node splits down to ``max_depth``)
 max_depth      quadtree/octree (default 5) and bsp (default 16)
-max_objects    quadtree/octree: adaptive split above this many objects (absent: fixed depth);
-               bsp: leaf size (default 2)
+max_objects    quadtree/octree: see subdivision; bsp: leaf size (default 2)
 min_size       quadtree/octree: smallest child width (default 0); ``looseness`` = 1 (2: loose)
 normals        bsp: "axes" (default) or "boxes" (the objects' box face normals); ``w_split`` = 3,
                ``w_balance`` = 1 (score weights)
@@ -51,8 +52,8 @@ _COMMON = {"method", "exact_clipping"}
 METHOD_KEYS = {
     "frustum": _COMMON | {"volume"},
     "grid": _COMMON | {"cell_size", "axes", "ring"},
-    "quadtree": _COMMON | {"max_depth", "max_objects", "min_size", "looseness"},
-    "octree": _COMMON | {"max_depth", "max_objects", "min_size", "looseness"},
+    "quadtree": _COMMON | {"subdivision", "max_depth", "max_objects", "min_size", "looseness"},
+    "octree": _COMMON | {"subdivision", "max_depth", "max_objects", "min_size", "looseness"},
     "bsp": _COMMON | {"normals", "max_objects", "max_depth", "w_split", "w_balance"},
     "pvs": _COMMON | {"viewpoints", "resolution"},
     "portals": _COMMON | {"portals", "viewer_room"},
@@ -122,8 +123,12 @@ def select_objects(scene, **overrides) -> Selection:
         chosen = frustum_only(query.objects)
     elif method in ("quadtree", "octree"):
         tree_cls = Quadtree if method == "quadtree" else Octree
+        subdivision = params.get("subdivision", "adaptive")
+        if subdivision not in ("adaptive", "fixed"):
+            raise ValueError(f"[visibility] subdivision: expected 'adaptive' or 'fixed', got "
+                             f"{subdivision!r}")
         tree = tree_cls(box_min, box_max, max_depth=int(params.get("max_depth", 5)),
-                        max_objects=params.get("max_objects"),
+                        max_objects=None if subdivision == "fixed" else int(params.get("max_objects", 8)),
                         min_size=float(params.get("min_size", 0.0)),
                         looseness=float(params.get("looseness", 1.0)))
         query = tree.frustum_query(view, exact)

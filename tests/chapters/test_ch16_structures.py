@@ -252,7 +252,8 @@ def test_painters_order_is_consistent_along_rays_from_the_eye():
         t = intersect_rays_triangles(eye, delta, frags[:, 0], frags[:, 1], frags[:, 2], cull="none").t
         hit = np.flatnonzero(np.isfinite(t))
         hit = hit[np.argsort(-t[hit])]                         # farthest first
-        assert np.all(np.diff(rank[hit]) > 0)                  # drawn in that order
+        strictly = np.diff(t[hit]) < -1e-9                     # (exact ties may go either way)
+        assert np.all(np.diff(rank[hit])[strictly] > 0)        # drawn in that order
 
 
 def test_score_prefers_no_splits_and_balance_and_random_choice_is_seeded():
