@@ -10,6 +10,11 @@ from pathlib import Path
 import numpy as np
 
 
+# OpenImageIO stamps EXRs with the current time unless told otherwise; a fixed stamp makes
+# identical renders byte-identical files (git stores an unchanged golden once).
+FIXED_DATETIME = "2000:01:01 00:00:00"
+
+
 def _oiio():
     import OpenImageIO as oiio
     return oiio
@@ -30,6 +35,7 @@ def write_exr(path: Path | str, channels: dict[str, np.ndarray]) -> None:
     spec = oiio.ImageSpec(width, height, len(names), "float")
     spec.channelnames = tuple(names)
     spec.attribute("compression", "zip")
+    spec.attribute("DateTime", FIXED_DATETIME)
     out = oiio.ImageOutput.create(str(path))
     if out is None or not out.open(str(path), spec):
         raise OSError(f"cannot write {path}: {oiio.geterror()}")
