@@ -101,8 +101,8 @@ def check_pbr(ck: Checker, scene: Scene) -> None:
     and no shadows (one convex object, since Mitsuba always traces shadows)."""
     why = "Mitsuba's stock integrators cannot represent it"
     if scene.fog is not None:
-        ck.fail("fog", "no [fog] in a [pbr] scene", scene.fog.color.tolist(),
-                f"Remove [fog] or [pbr]: {why} (no fog).")
+        ck.fail("fog", "no [fog] in a [pbr] scene", "a [fog] table",
+                f"Remove [fog] or [pbr]: {why} (no fog).", described=True)
     for k, light in enumerate(scene.lights):
         if light.type != "directional" and light.attenuation.model != "inverse_square":
             ck.fail(f"lights[{k}].attenuation.model", 'model = "inverse_square" in a [pbr] scene',

@@ -194,11 +194,11 @@ def inline_mesh(ck: Checker, key: str, t: dict, kind: str):
         indices = (strip_to_triangles if kind == "strip" else fan_to_triangles)(indices.astype(np.int32))
     uvs = normals = None
     if "uvs" in t:
-        uvs = ck.rows(f"{key}.uvs", t["uvs"], 2, min_rows=n)
+        uvs = ck.rows(f"{key}.uvs", t["uvs"], 2)
         if len(uvs) != n:
             ck.fail(f"{key}.uvs", f"{n} rows, one per vertex", t["uvs"], "Give one [u, v] per vertex.")
     if "vertex_normals" in t:
-        normals = ck.rows(f"{key}.vertex_normals", t["vertex_normals"], 3, min_rows=n)
+        normals = ck.rows(f"{key}.vertex_normals", t["vertex_normals"], 3)
         lengths = np.linalg.norm(normals, axis=1) if len(normals) == n else None
         if lengths is None or np.any(lengths < 1e-12):
             ck.fail(f"{key}.vertex_normals", f"{n} non-zero [x, y, z] rows, one per vertex",

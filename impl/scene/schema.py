@@ -60,7 +60,7 @@ class Checker:
         """A finite number (int or float, not bool) inside the given interval."""
         what = "a number" + interval(lo, hi, lo_open, hi_open)
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            self.fail(key, what, value, fix or "Write a plain finite number, e.g. 1.0.")
+            self.fail(key, what, value, " ".join(filter(None, ("Write a plain finite number.", fix))))
         if ((lo is not None and (value <= lo if lo_open else value < lo))
                 or (hi is not None and (value >= hi if hi_open else value > hi))):
             self.fail(key, what, value, fix or f"Use a value{interval(lo, hi, lo_open, hi_open)}.")
@@ -70,7 +70,8 @@ class Checker:
         """An integer (not bool) inside the closed interval [lo, hi]."""
         what = "an integer" + interval(lo, hi, False, False)
         if isinstance(value, bool) or not isinstance(value, int):
-            self.fail(key, what, value, fix or "Write a whole number without a decimal point.")
+            self.fail(key, what, value, " ".join(filter(None, ("Write a whole number without a "
+                                                               "decimal point.", fix))))
         if (lo is not None and value < lo) or (hi is not None and value > hi):
             self.fail(key, what, value, fix or f"Use a value{interval(lo, hi, False, False)}.")
         return int(value)
