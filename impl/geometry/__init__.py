@@ -67,7 +67,15 @@ from .line import (
     slope_intercept_to_implicit,
 )
 from .plane import best_fit_normal, best_fit_plane, plane_from_points, raw_best_fit_normal, signed_distance
-from .polygon import angle_sum, concave_vertices, fan_indices, fan_triangles, is_convex, polygon_signed_area_2d
+from .polygon import (
+    angle_sum,
+    concave_vertices,
+    fan_indices,
+    fan_triangles,
+    is_convex,
+    polygon_signed_area_2d,
+    triangulate_max_min_angle,
+)
 from .ray import ray_from_points, ray_from_unit, ray_point, ray_to_points, ray_to_unit
 from .sphere import (
     bounding_sphere,
@@ -183,4 +191,5 @@ __all__ = [
     "split_affine",
     "transform_aabb",
     "triangle_edges",
+    "triangulate_max_min_angle",
 ]

@@ -1,4 +1,5 @@
-"""Polygons, 12.7: signed area, convexity tests (12.7.3) and triangulation by fanning (12.7.4).
+"""Polygons, 12.7: signed area, convexity tests (12.7.3) and triangulation (12.7.4: fanning and
+the max-min-angle diagonal split).
 
 A polygon is an (N, 2) or (N, 3) vertex array listed clockwise seen from the front; 2D polygons
 lie in the plane z = 0 with the front normal [0, 0, -1] (the book's 2D convention, 12.7.3).
@@ -16,6 +17,7 @@ __all__ = [
     "concave_vertices",
     "fan_indices",
     "fan_triangles",
+    "triangulate_max_min_angle",
 ]
 
 # Listing 12.4: the angle sum may fall short of (n - 2)π by this much per vertex and still count
@@ -93,3 +95,45 @@ def fan_triangles(vertices):
     """The fan of :func:`fan_indices` as vertex triples (..., n-2, 3, D)."""
     vertices = as_point_list("vertices", vertices, minimum=3)
     return vertices[..., fan_indices(vertices.shape[-2]), :]
+
+
+def _angle(a, b):
+    """Angle between two vectors (0 if either is zero)."""
+    return float(np.arccos(np.clip(dot(_unit(a), _unit(b)), -1.0, 1.0)))
+
+
+def triangulate_max_min_angle(vertices):
+    """12.7.4's "smarter" triangulation of a convex polygon (N, 2|3) -> (N-2, 3) int32.
+
+    Split along the diagonal that maximises the smallest of the four angles it makes at its
+    two endpoints, then recurse on both halves (greedy, as the book describes; it avoids the
+    fan's slivers but is not a global optimum).  The winding of the polygon is kept.  Concave
+    polygons are out of scope (the book refers to [4], [19]): check :func:`is_convex` first.
+    """
+    points = pad_to_3d(as_point_list("vertices", vertices, minimum=3))
+    if points.ndim != 2:
+        raise ValueError(f"Expected one polygon of shape (N, 2|3), got {points.shape}.")
+    triangles, pending = [], [list(range(len(points)))]
+    while pending:
+        ring = pending.pop()
+        if len(ring) == 3:
+            triangles.append(ring)
+            continue
+        best, split = -1.0, None
+        m = len(ring)
+        for a in range(m):
+            for b in range(a + 2, m if a else m - 1):  # non-adjacent pairs only
+                i, j = ring[a], ring[b]
+                diagonal = points[j] - points[i]
+                worst = min(
+                    _angle(points[ring[a - 1]] - points[i], diagonal),
+                    _angle(diagonal, points[ring[a + 1]] - points[i]),
+                    _angle(points[ring[b - 1]] - points[j], -diagonal),
+                    _angle(-diagonal, points[ring[(b + 1) % m]] - points[j]),
+                )
+                if worst > best:
+                    best, split = worst, (a, b)
+        a, b = split
+        pending.append(ring[a : b + 1])
+        pending.append(ring[b:] + ring[: a + 1])
+    return np.array(sorted(triangles), dtype=np.int32)

@@ -12,6 +12,7 @@ from impl.geometry import (
     is_convex,
     polygon_signed_area_2d,
     signed_area_2d,
+    triangulate_max_min_angle,
 )
 
 
@@ -82,3 +83,36 @@ def test_trapezoid_area_is_positive_for_clockwise():
 def test_fan_rejects_fewer_than_three_vertices():
     with pytest.raises(ValueError, match="n >= 3"):
         fan_indices(2)
+
+
+def _min_angle(polygon, triangles):
+    worst = np.pi
+    for tri in polygon[triangles]:
+        for k in range(3):
+            a, b = tri[k - 1] - tri[k], tri[(k + 1) % 3] - tri[k]
+            worst = min(worst, np.arccos(a @ b / np.linalg.norm(a) / np.linalg.norm(b)))
+    return worst
+
+
+@pytest.mark.parametrize(
+    "polygon",
+    [SQUARE, _regular(10), _regular(7) * [6.0, 1.0], np.array([[0.0, 0], [0, 1], [0.1, 1.3], [3, 1.2], [3.2, 0.4], [2, -0.1]])],
+)
+def test_max_min_angle_triangulation_covers_the_polygon_without_slivers(polygon):
+    n = len(polygon)
+    triangles = triangulate_max_min_angle(polygon)
+    assert triangles.shape == (n - 2, 3) and triangles.dtype == np.int32
+    areas = signed_area_2d(*(polygon[triangles[:, k]] for k in range(3)))
+    assert np.all(areas > 0)  # winding kept
+    assert areas.sum() == pytest.approx(polygon_signed_area_2d(polygon))
+    edges = {tuple(sorted(e)) for t in triangles for e in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0]))}
+    assert len(edges) == n + (n - 3)  # every boundary edge plus n - 3 distinct diagonals
+    assert _min_angle(polygon, triangles) >= _min_angle(polygon, fan_indices(n)) - 1e-12
+
+
+@pytest.mark.parametrize("n", [6, 8, 9])
+def test_max_min_angle_avoids_the_fans_slivers_on_a_stretched_polygon(n):
+    # a regular n-gon stretched 3:1 with v1 at a long end: the fan from v1 makes slivers
+    # (min angle 0.12-0.19 rad), the diagonal split keeps it above 0.36 rad
+    polygon = _regular(n) * [3.0, 1.0]
+    assert _min_angle(polygon, triangulate_max_min_angle(polygon)) > 2.5 * _min_angle(polygon, fan_indices(n))
