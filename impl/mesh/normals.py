@@ -15,8 +15,13 @@ def _normalize(vectors):
 
 def face_cross(positions, indices):
     """Unnormalised ``cross(p1 - p0, p2 - p0)`` per triangle ``(F, 3)``; its length is 2 * area."""
-    p = np.asarray(positions, dtype=np.float64)[np.asarray(indices)]
-    return np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    positions = np.asarray(positions, dtype=np.float64)
+    indices = np.asarray(indices).reshape(-1, 3)
+    p0 = positions[indices[:, 0]]
+    e1, e2 = positions[indices[:, 1]] - p0, positions[indices[:, 2]] - p0
+    return np.stack([e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1],
+                     e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2],
+                     e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]], axis=1)
 
 
 def face_normals(positions, indices):
@@ -52,7 +57,7 @@ def vertex_normals(positions, indices, weighting="average"):
         weights = corner_angles(positions, indices)
     else:
         raise ValueError(f"weighting: expected 'average' or 'angle', got {weighting!r}")
-    total = np.zeros((len(positions), 3))
-    for k in range(3):
-        np.add.at(total, indices[:, k], normals * weights[:, k, None])
+    corners = indices.reshape(-1)
+    weighted = (normals[:, None, :] * weights[:, :, None]).reshape(-1, 3)
+    total = np.stack([np.bincount(corners, weighted[:, c], minlength=len(positions)) for c in range(3)], axis=1)
     return _normalize(total)

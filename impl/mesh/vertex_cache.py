@@ -47,61 +47,100 @@ def simulate_fifo_cache(indices, cache_size=16) -> CacheStats:
     return CacheStats(int(_fifo_misses(flat, count, cache_size)), len(indices))
 
 
+@numba.njit(cache=True)
 def _vertex_score(position, remaining, cache_size):
     if remaining == 0:
         return -1.0
     score = 0.0
     if position >= 0:
         score = 0.75 if position < 3 else (1.0 - (position - 3) / (cache_size - 3)) ** 1.5
-    return score + 2.0 * remaining ** -0.5
+    return score + 2.0 / np.sqrt(remaining)
+
+
+@numba.njit(cache=True)
+def _forsyth_order(indices, vertex_count, cache_size):
+    triangles = indices.shape[0]
+    valence = np.zeros(vertex_count, dtype=np.int64)
+    for t in range(triangles):
+        for k in range(3):
+            valence[indices[t, k]] += 1
+    offsets = np.zeros(vertex_count + 1, dtype=np.int64)
+    offsets[1:] = np.cumsum(valence)
+    adjacent = np.empty(3 * triangles, dtype=np.int64)
+    fill = offsets[:-1].copy()
+    for t in range(triangles):
+        for k in range(3):
+            v = indices[t, k]
+            adjacent[fill[v]] = t
+            fill[v] += 1
+    remaining = valence.copy()
+    position = np.full(vertex_count, -1, dtype=np.int64)
+    vertex_score = np.empty(vertex_count)
+    for v in range(vertex_count):
+        vertex_score[v] = _vertex_score(-1, remaining[v], cache_size)
+    best, best_score = -1, -np.inf
+    for t in range(triangles):
+        score = vertex_score[indices[t, 0]] + vertex_score[indices[t, 1]] + vertex_score[indices[t, 2]]
+        if score > best_score:
+            best, best_score = t, score
+    emitted = np.zeros(triangles, dtype=np.bool_)
+    slots = cache_size + 3                  # room for the 3 new vertices before eviction
+    cache = np.full(slots, -1, dtype=np.int64)
+    staged = np.full(slots, -1, dtype=np.int64)
+    order = np.empty(triangles, dtype=np.int64)
+    scan = 0
+    for n in range(triangles):
+        if best < 0:                        # nothing live in the cache: next unused triangle
+            while emitted[scan]:
+                scan += 1
+            best = scan
+        emitted[best] = True
+        order[n] = best
+        a, b, c = indices[best, 0], indices[best, 1], indices[best, 2]
+        staged[:] = -1
+        staged[0], staged[1], staged[2] = a, b, c
+        m = 3
+        for i in range(slots):
+            v = cache[i]
+            if v >= 0 and v != a and v != b and v != c and m < slots:
+                staged[m] = v
+                m += 1
+        for k in range(3):
+            remaining[indices[best, k]] -= 1
+        for i in range(slots):
+            v = staged[i]
+            if v >= 0:
+                position[v] = i if i < cache_size else -1
+                vertex_score[v] = _vertex_score(position[v], remaining[v], cache_size)
+        best, best_score = -1, -np.inf
+        for i in range(cache_size):
+            v = staged[i]
+            if v < 0:
+                continue
+            for j in range(offsets[v], offsets[v + 1]):
+                t = adjacent[j]
+                if emitted[t]:
+                    continue
+                score = vertex_score[indices[t, 0]] + vertex_score[indices[t, 1]] + vertex_score[indices[t, 2]]
+                if score > best_score:
+                    best, best_score = t, score
+        cache[:] = -1
+        cache[:cache_size] = staged[:cache_size]
+    return order
 
 
 def optimize_triangle_order(indices, cache_size=32):
     """Reorder triangles (Forsyth) so that shared vertices are drawn close together.
 
     Returns the permuted ``(F, 3) int32`` list (each triangle keeps its vertex order). The
-    modelled cache is LRU of ``cache_size``; it also lowers FIFO miss counts.
+    modelled cache is LRU of ``cache_size`` (>= 4); it also lowers FIFO miss counts.
     """
     indices = np.asarray(indices)
     if indices.ndim != 2 or indices.shape[1] != 3:
         raise ValueError(f"indices: expected shape (F, 3), got {indices.shape}")
-    count = int(indices.max()) + 1 if indices.size else 0
-    triangles_of = [[] for _ in range(count)]
-    for t, tri in enumerate(indices.tolist()):
-        for v in tri:
-            triangles_of[v].append(t)
-    remaining = np.array([len(ts) for ts in triangles_of])
-    position = np.full(count, -1)
-    vertex_score = np.array([_vertex_score(-1, r, cache_size) for r in remaining])
-    triangle_score = vertex_score[indices].sum(1)
-    emitted = np.zeros(len(indices), dtype=bool)
-    order, cache, scan = [], [], 0
-    best = int(np.argmax(triangle_score)) if len(indices) else -1
-    while len(order) < len(indices):
-        if best < 0:
-            while emitted[scan]:
-                scan += 1
-            best = scan
-        emitted[best] = True
-        order.append(best)
-        tri = indices[best].tolist()
-        for v in tri:
-            remaining[v] -= 1
-            triangles_of[v].remove(best)
-        cache = tri + [v for v in cache if v not in tri]
-        evicted, cache = cache[cache_size:], cache[:cache_size]
-        for v in evicted:
-            position[v] = -1
-        touched = set(cache) | set(evicted)
-        for k, v in enumerate(cache):
-            position[v] = k
-        for v in touched:
-            vertex_score[v] = _vertex_score(position[v], remaining[v], cache_size)
-        best, best_score = -1, -np.inf
-        for v in touched:
-            for t in triangles_of[v]:
-                score = vertex_score[indices[t]].sum()
-                triangle_score[t] = score
-                if v in cache and score > best_score:
-                    best, best_score = t, score
-    return np.ascontiguousarray(indices[np.array(order, dtype=np.int64)], dtype=np.int32)
+    if not isinstance(cache_size, (int, np.integer)) or cache_size < 4:
+        raise ValueError(f"cache_size: expected an integer >= 4, got {cache_size!r}")
+    flat = np.ascontiguousarray(indices, dtype=np.int64)
+    count = int(flat.max()) + 1 if flat.size else 0
+    order = _forsyth_order(flat, count, cache_size)
+    return np.ascontiguousarray(indices[order], dtype=np.int32)

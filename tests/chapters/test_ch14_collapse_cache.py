@@ -96,3 +96,5 @@ def test_reordering_lowers_the_miss_count_and_acmr_drops_below_one_on_a_grid():
 def test_cache_size_must_be_positive():
     with pytest.raises(ValueError, match="cache_size"):
         simulate_fifo_cache(np.array([[0, 1, 2]]), 0)
+    with pytest.raises(ValueError, match="cache_size"):
+        optimize_triangle_order(np.array([[0, 1, 2]]), 3)

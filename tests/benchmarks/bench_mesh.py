@@ -1,0 +1,80 @@
+"""Benchmark of impl.mesh (chapter 14): welding, vertex normals, vertex-cache quality.
+
+Run: python tests/benchmarks/bench_mesh.py  (figures are ratios against anchors measured
+in the same run; the machine is shared, so absolute times are noisy).
+"""
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+
+from impl.mesh.generators import plane, teapot, uv_sphere  # noqa: E402
+from impl.mesh.normals import vertex_normals  # noqa: E402
+from impl.mesh.vertex_cache import optimize_triangle_order, simulate_fifo_cache  # noqa: E402
+from impl.mesh.weld import detach, weld, weld_map  # noqa: E402
+
+
+def best(fn, repeat=5):
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def main():
+    mesh = uv_sphere(rings=224, segments=226)                 # ~100k triangles
+    soup = detach(mesh)                                        # ~300k corners to weld
+    weld_map(soup.positions[:10], 1e-9)                        # compile outside the timing
+    t_exact = best(lambda: np.unique(soup.positions, axis=0, return_inverse=True))
+    t_weld = best(lambda: weld_map(soup.positions, 1e-9))
+    t_weld_mesh = best(lambda: weld(soup, 1e-9), 3)
+    from scipy.spatial import cKDTree
+
+    t_kd = best(lambda: cKDTree(soup.positions).query_pairs(1e-9, output_type="ndarray"), 3)
+    t_avg = best(lambda: vertex_normals(mesh.positions, mesh.indices, "average"))
+    t_angle = best(lambda: vertex_normals(mesh.positions, mesh.indices, "angle"))
+    import pyvista
+
+    data = pyvista.PolyData(mesh.positions, np.hstack([np.full((mesh.triangle_count, 1), 3), mesh.indices]).ravel())
+    t_vtk = best(lambda: data.compute_normals(cell_normals=False, split_vertices=False, consistent_normals=False,
+                                              auto_orient_normals=False), 3)
+    t_teapot = best(lambda: teapot(32), 3)
+    grid = plane(segments=(64, 64))
+    shuffled = grid.indices[np.random.default_rng(0).permutation(grid.triangle_count)]
+    t_forsyth = best(lambda: optimize_triangle_order(shuffled, 16), 3)
+    ordered = optimize_triangle_order(shuffled, 16)
+    pot = teapot(16)
+    rows = [
+        ("weld_map, 302k corners -> 50k vertices (tol 1e-9)", t_weld, t_exact, "np.unique(axis=0) exact-duplicate grouping"),
+        ("weld (map + remap + cleanup), same input", t_weld_mesh, t_exact, "np.unique(axis=0)"),
+        ("scipy cKDTree build + query_pairs, same input (oracle)", t_kd, t_weld, "impl weld_map"),
+        ("vertex_normals average, 100k triangles", t_avg, t_vtk, "VTK compute_normals (pyvista)"),
+        ("vertex_normals angle, 100k triangles", t_angle, t_vtk, "VTK compute_normals (pyvista)"),
+        ("teapot(32): 65k triangles, welded, smooth normals", t_teapot, t_avg, "vertex_normals average 100k"),
+        ("optimize_triangle_order (Forsyth, numba), 8192 triangles", t_forsyth, t_avg, "vertex_normals average 100k"),
+    ]
+    lines = ["# impl.mesh benchmarks (tests/benchmarks/bench_mesh.py)", "",
+             "Ratios against an anchor timed in the same run (best of several; shared 2-core machine).", "",
+             "| operation | time (ms) | anchor | ratio (op / anchor) |", "|---|---|---|---|"]
+    for name, t, anchor, anchor_name in rows:
+        lines.append(f"| {name} | {t * 1e3:.1f} | {anchor_name} ({anchor * 1e3:.1f} ms) | {t / anchor:.2f} |")
+    lines += ["", "Vertex cache (FIFO, 16 entries): ACMR = vertices sent per triangle.", "",
+              "| mesh | ACMR as generated | shuffled | after optimize_triangle_order |", "|---|---|---|---|",
+              f"| plane 64x64 (8192 triangles) | {simulate_fifo_cache(grid.indices).acmr:.3f} | "
+              f"{simulate_fifo_cache(shuffled).acmr:.3f} | {simulate_fifo_cache(ordered).acmr:.3f} |",
+              f"| teapot(16) ({pot.triangle_count} triangles) | {simulate_fifo_cache(pot.indices).acmr:.3f} | - | "
+              f"{simulate_fifo_cache(optimize_triangle_order(pot.indices, 16)).acmr:.3f} |"]
+    text = "\n".join(lines) + "\n"
+    print(text)
+    out = Path(__file__).parent / "results" / "mesh.md"
+    out.write_text(text)
+
+
+if __name__ == "__main__":
+    main()
