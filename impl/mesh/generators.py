@@ -270,7 +270,7 @@ def teapot(subdivisions=8):
 
     Each patch is tessellated into ``subdivisions x subdivisions`` quads; triangles that
     collapse at the poles are removed; coincident vertices are welded where their uvs agree
-    (uvs are per part: around x down each part's patch grid). Vertex normals are the
+    (uvs are per part: u around, v down each part's patch grid, not mirrored from outside). Vertex normals are the
     angle-weighted average over *all* coincident corners, so shading is smooth across
     patch seams and at the poles.
     """
@@ -285,7 +285,7 @@ def teapot(subdivisions=8):
         for band in range(bands):
             for k in range(around):
                 p = first + band * around + k
-                uvs[p, :, :, 0] = (k + s[None, :]) / around
+                uvs[p, :, :, 0] = 1.0 - (k + s[None, :]) / around   # u to the right seen from outside
                 uvs[p, :, :, 1] = (band + s[:, None]) / bands
     uvs = uvs.reshape(-1, 2)
     # Patch rows i run down the profile (v) and columns j around (u): grid cell layout.

@@ -42,6 +42,16 @@ def test_winding_agrees_with_vertex_normals(name):
     assert agree.min() > (0.6 if name == "teapot" else 0.95)  # teapot: real creases at spout lip/handle root
 
 
+@pytest.mark.parametrize("name", ALL)
+def test_textures_are_not_mirrored_seen_from_outside(name):
+    # Seen from the front, u runs right and v runs down, so the uv triangle has the same
+    # clockwise (y-down) orientation as the quad's (0,0), (1,0), (1,1): positive area.
+    mesh = GENERATORS[name]()
+    t = mesh.uvs[mesh.indices]
+    area2 = (t[:, 1, 0] - t[:, 0, 0]) * (t[:, 2, 1] - t[:, 0, 1]) - (t[:, 2, 0] - t[:, 0, 0]) * (t[:, 1, 1] - t[:, 0, 1])
+    assert np.all(area2 > 0)
+
+
 @pytest.mark.parametrize("name", sorted(CLOSED))
 def test_closed_generators_are_watertight_outward_manifolds(name):
     mesh = weld(GENERATORS[name](), 1e-9)
