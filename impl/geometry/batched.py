@@ -59,8 +59,26 @@ def _cull_code(cull):
 
 
 def _flat(array, shape):
-    """Broadcast to ``shape + (3,)`` and view as a C-contiguous (N, 3) float64 array."""
-    return np.ascontiguousarray(np.broadcast_to(array, shape + (3,)).reshape(-1, 3), dtype=np.float64)
+    """``array`` broadcast to ``shape + (3,)``, as a writable C-contiguous (N, 3) float64 array
+    (a view when it already is one, so that one compiled specialisation serves every call)."""
+    if array.shape != shape + (3,):
+        array = np.broadcast_to(array, shape + (3,))
+    flat = array.reshape(-1, 3)
+    if flat.dtype != np.float64 or not flat.flags.c_contiguous or not flat.flags.writeable:
+        flat = np.array(flat, dtype=np.float64, order="C")
+    return flat
+
+
+def _leading_shape(arrays, t_max=0.0):
+    """Broadcast shape of the arrays' leading axes (and of ``t_max``)."""
+    return np.broadcast(*(a[..., 0] for a in arrays), np.asarray(t_max)).shape
+
+
+def _t_max(t_max, shape):
+    t_max = np.asarray(t_max, dtype=np.float64)
+    if t_max.ndim == 0:
+        return np.full(int(np.prod(shape)), float(t_max))
+    return np.array(np.broadcast_to(t_max, shape), dtype=np.float64).ravel()
 
 
 def intersect_rays_triangles(origins, deltas, v0, v1, v2, *, t_max=1.0, cull="back"):
@@ -72,9 +90,9 @@ def intersect_rays_triangles(origins, deltas, v0, v1, v2, *, t_max=1.0, cull="ba
     miss.  Use ``origins[:, None]`` against ``v0[None, :]`` for all rays x all triangles.
     """
     arrays = [as_vectors(n, v) for n, v in (("origins", origins), ("deltas", deltas), ("v0", v0), ("v1", v1), ("v2", v2))]
-    shape = np.broadcast_shapes(*(a.shape[:-1] for a in arrays), np.shape(t_max))
+    shape = _leading_shape(arrays, t_max)
     flat = [_flat(a, shape) for a in arrays]
-    min_t = np.ascontiguousarray(np.broadcast_to(np.asarray(t_max, np.float64), shape).ravel())
+    min_t = _t_max(t_max, shape)
     n = min_t.size
     t, b1, b2 = np.empty(n), np.empty(n), np.empty(n)
     _kernels.rays_triangles_pairs(*flat, min_t, _cull_code(cull), t, b1, b2)
@@ -95,12 +113,12 @@ def nearest_triangle_hits(origins, deltas, v0, v1, v2, *, t_max=1.0, cull="back"
         raise ValueError(
             f"Expected v0, v1, v2 of one shape (T, 3), got {[v.shape for v in tris]}."
         )
-    shape = np.broadcast_shapes(origins.shape[:-1], deltas.shape[:-1], np.shape(t_max))
+    shape = _leading_shape((origins, deltas), t_max)
     org, delta = _flat(origins, shape), _flat(deltas, shape)
-    min_t = np.ascontiguousarray(np.broadcast_to(np.asarray(t_max, np.float64), shape).ravel())
+    min_t = _t_max(t_max, shape)
     n = min_t.size
     t, index, b1, b2 = np.empty(n), np.empty(n, np.int64), np.empty(n), np.empty(n)
-    a, b, c = (np.ascontiguousarray(v, dtype=np.float64) for v in tris)
+    a, b, c = (_flat(v, v.shape[:1]) for v in tris)
     _kernels.rays_nearest_triangle(org, delta, a, b, c, min_t, _cull_code(cull), t, index, b1, b2)
     t = t.reshape(shape)
     return NearestTriangleHits(t, np.isfinite(t), index.reshape(shape), b1.reshape(shape), b2.reshape(shape))
@@ -113,7 +131,7 @@ def intersect_rays_aabbs(origins, deltas, box_min, box_max):
     ``t = 1`` is a miss; to test a half-line pass a long ``delta``.
     """
     arrays = [as_vectors(n, v) for n, v in (("origins", origins), ("deltas", deltas), ("box_min", box_min), ("box_max", box_max))]
-    shape = np.broadcast_shapes(*(a.shape[:-1] for a in arrays))
+    shape = _leading_shape(arrays)
     flat = [_flat(a, shape) for a in arrays]
     n = flat[0].shape[0]
     t, normal = np.empty(n), np.empty((n, 3))
