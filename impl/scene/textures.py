@@ -81,10 +81,14 @@ def builtin(name: str) -> np.ndarray:
 
 def read_texture(path: Path) -> np.ndarray:
     """Read an image file raw (no sRGB decoding): 8-bit -> byte/255, 16-bit -> value/65535,
-    float kept. Grey becomes RGB, grey+alpha becomes RGBA. Returns float32 (H, W, 3|4)."""
+    float kept; colour and alpha exactly as stored (straight alpha: OpenImageIO would otherwise
+    premultiply PNG colours by alpha). Grey becomes RGB, grey+alpha becomes RGBA.
+    Returns float32 (H, W, 3|4)."""
     import OpenImageIO as oiio
 
-    inp = oiio.ImageInput.open(str(path))
+    config = oiio.ImageSpec()
+    config.attribute("oiio:UnassociatedAlpha", 1)
+    inp = oiio.ImageInput.open(str(path), config)
     if inp is None:
         raise ValueError(f"cannot read image {path}: {oiio.geterror()}")
     try:
