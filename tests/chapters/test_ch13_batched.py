@@ -115,3 +115,17 @@ def test_batched_woo_equals_aabb3_and_broadcasts():
     many = intersect_rays_aabbs(org[:50, None], delta[:50, None], lo[None, :20], hi[None, :20])
     assert many.t.shape == (50, 20) and many.normal.shape == (50, 20, 3)
     assert many.t[3, 4] == AABB3(lo[4], hi[4]).ray_intersect(org[3], delta[3])
+
+
+def test_readonly_float32_and_broadcast_inputs_give_the_same_hits():
+    org, delta, (v0, v1, v2) = _random_rays_and_triangles(100)
+    expected = intersect_rays_triangles(org, delta, v0, v1, v2, cull="none").t
+    readonly = [np.broadcast_to(a, a.shape) for a in (org, delta, v0, v1, v2)]
+    assert not readonly[0].flags.writeable
+    np.testing.assert_array_equal(intersect_rays_triangles(*readonly, cull="none").t, expected)
+    as32 = [a.astype(np.float32) for a in (org, delta, v0, v1, v2)]
+    t32 = intersect_rays_triangles(*as32, cull="none").t
+    assert t32.dtype == np.float64
+    np.testing.assert_allclose(t32[np.isfinite(expected) & np.isfinite(t32)], expected[np.isfinite(expected) & np.isfinite(t32)], rtol=1e-5)
+    per_ray_limit = intersect_rays_triangles(org, delta, v0, v1, v2, t_max=np.full(100, 0.5), cull="none")
+    np.testing.assert_array_equal(per_ray_limit.t, np.where(expected <= 0.5, expected, np.inf))
