@@ -41,10 +41,14 @@ class AABB3:
 
     @classmethod
     def from_points(cls, points):
-        """``empty()`` then ``add(p)`` for every point (listing 12.1)."""
+        """The result of ``empty()`` then ``add(p)`` for every point (listing 12.1), computed as
+        the component-wise min/max; no points give the empty box."""
+        points = np.asarray(points, dtype=np.float64)
+        if points.ndim != 2 or points.shape[-1] != 3:
+            raise ValueError(f"Expected `points` of shape (N, 3), got {points.shape}.")
         box = cls()
-        for p in np.asarray(points, dtype=np.float64).reshape(-1, 3):
-            box.add(p)
+        if len(points):
+            box.min, box.max = points.min(axis=0), points.max(axis=0)
         return box
 
     def __repr__(self):

@@ -56,9 +56,14 @@ def test_aabb_from_points_is_componentwise_min_max():
     lo, hi = aabb_from_points(points)
     np.testing.assert_array_equal(lo, points.min(axis=1))
     np.testing.assert_array_equal(hi, points.max(axis=1))
-    box = AABB3.from_points(points[0])
+    box, grown = AABB3.from_points(points[0]), AABB3()
+    for p in points[0]:
+        grown.add(p)
     np.testing.assert_array_equal(box.min, lo[0])
     np.testing.assert_array_equal(box.max, hi[0])
+    np.testing.assert_array_equal(grown.min, box.min)
+    np.testing.assert_array_equal(grown.max, box.max)
+    assert AABB3.from_points(np.zeros((0, 3))).is_empty()
 
 
 def _printed_add(box, p):
