@@ -23,26 +23,33 @@ SHADING_MODES = {"flat": FLAT, "gouraud": GOURAUD, "phong": PHONG}
 
 
 @njit(cache=True, error_model="numpy")
-def shade_fragments(frag_sample, frag_tri, frag_b1, frag_b2, blend, color, tris, tri_obj,
+def shade_fragments(dense, frag_sample, frag_tri, frag_b1, frag_b2, blend, color, tris, tri_obj,
                     positions, normals, uvs, face_diff, face_spec, vert_diff, vert_spec, vert_fog,
-                    obj_int, obj_f, texels, tex_info, lights, frame, want_g, g_normal, g_uv,
-                    g_albedo):
+                    obj_int, obj_f, texels, tex_info, lights, frame, want_g, depth, obj_ids,
+                    tri_offset, g_depth, g_ids, g_normal, g_geo, g_uv, g_albedo):
     """Shade fragment k (triangle ``frag_tri[k]``, barycentrics (1 - b1 - b2, b1, b2)) into
-    ``color[frag_sample[k]]``; blend (over what is there) when ``blend``. With ``want_g`` also
-    write the shading normal, uv and albedo of fragment k into ``g_*[k]``."""
+    ``color[s]``, s = ``frag_sample[k]`` (or s = k when ``dense``: the fragment arrays are then
+    the flattened sample buffers and samples with triangle -1 are skipped); blend (over what is
+    there) when ``blend``. With ``want_g`` also write the G-buffer at s: camera z from ``depth``,
+    (object id ``obj_ids[object]``, triangle id - ``tri_offset[object]``), shading normal,
+    geometric normal, uv and albedo."""
     rgba = np.ones(4)
     vd = np.empty(3)
     vs = np.empty(3)
     fog_on = frame[F_FOG_MODE] != 0.0
     for k in range(frag_tri.shape[0]):
         t = frag_tri[k]
+        if t < 0:
+            continue
+        s = k if dense else frag_sample[k]
         obj = tri_obj[t]
         b1, b2 = frag_b1[k], frag_b2[k]
         b0 = 1.0 - b1 - b2
         ia, ib, ic = tris[t, 0], tris[t, 1], tris[t, 2]
-        px = b0 * positions[ia, 0] + b1 * positions[ib, 0] + b2 * positions[ic, 0]
-        py = b0 * positions[ia, 1] + b1 * positions[ib, 1] + b2 * positions[ic, 1]
-        pz = b0 * positions[ia, 2] + b1 * positions[ib, 2] + b2 * positions[ic, 2]
+        px0, py0, pz0 = positions[ia, 0], positions[ia, 1], positions[ia, 2]
+        px = b0 * px0 + b1 * positions[ib, 0] + b2 * positions[ic, 0]
+        py = b0 * py0 + b1 * positions[ib, 1] + b2 * positions[ic, 1]
+        pz = b0 * pz0 + b1 * positions[ib, 2] + b2 * positions[ic, 2]
         if obj_int[obj, O_HAS_UV] != 0:
             u = b0 * uvs[ia, 0] + b1 * uvs[ib, 0] + b2 * uvs[ic, 0]
             v = b0 * uvs[ia, 1] + b1 * uvs[ib, 1] + b2 * uvs[ic, 1]
@@ -54,13 +61,15 @@ def shade_fragments(frag_sample, frag_tri, frag_b1, frag_b2, blend, color, tris,
         if tex >= 0:
             sample_rgba(texels, tex_info, tex, u, v, rgba)
         alpha = obj_f[obj, O_OPACITY] * rgba[3]
-        nx = b0 * normals[ia, 0] + b1 * normals[ib, 0] + b2 * normals[ic, 0]
-        ny = b0 * normals[ia, 1] + b1 * normals[ib, 1] + b2 * normals[ic, 1]
-        nz = b0 * normals[ia, 2] + b1 * normals[ib, 2] + b2 * normals[ic, 2]
-        nlen = math.sqrt(nx * nx + ny * ny + nz * nz)
-        if nlen > 0.0:
-            nx, ny, nz = nx / nlen, ny / nlen, nz / nlen
         mode = obj_int[obj, O_SHADING]
+        nx = ny = nz = 0.0
+        if mode == PHONG or want_g:
+            nx = b0 * normals[ia, 0] + b1 * normals[ib, 0] + b2 * normals[ic, 0]
+            ny = b0 * normals[ia, 1] + b1 * normals[ib, 1] + b2 * normals[ic, 1]
+            nz = b0 * normals[ia, 2] + b1 * normals[ib, 2] + b2 * normals[ic, 2]
+            nlen = math.sqrt(nx * nx + ny * ny + nz * nz)
+            if nlen > 0.0:
+                nx, ny, nz = nx / nlen, ny / nlen, nz / nlen
         if mode == FLAT:
             for c in range(3):
                 vd[c] = face_diff[t, c]
@@ -74,7 +83,6 @@ def shade_fragments(frag_sample, frag_tri, frag_b1, frag_b2, blend, color, tris,
         else:
             lighting(px, py, pz, nx, ny, nz, obj_f[obj, O_SHININESS], lights, frame, vd, vs)
             fog = fog_at(px, py, pz, frame) if fog_on else 0.0
-        s = frag_sample[k]
         for c in range(3):
             m_diff = obj_f[obj, O_DIFFUSE + c] * (rgba[c] if tex >= 0 else 1.0)
             lit = vd[c] * m_diff + vs[c] * obj_f[obj, O_SPECULAR + c]
@@ -83,7 +91,16 @@ def shade_fragments(frag_sample, frag_tri, frag_b1, frag_b2, blend, color, tris,
                 lit = min(1.0, max(0.0, lit))
             color[s, c] = alpha * lit + (1.0 - alpha) * color[s, c] if blend else lit
             if want_g:
-                g_albedo[k, c] = m_diff
+                g_albedo[s, c] = m_diff
         if want_g:
-            g_normal[k, 0], g_normal[k, 1], g_normal[k, 2] = nx, ny, nz
-            g_uv[k, 0], g_uv[k, 1] = u, v
+            g_depth[s] = depth[s]
+            g_ids[s, 0] = obj_ids[obj]
+            g_ids[s, 1] = t - tri_offset[obj]
+            g_normal[s, 0], g_normal[s, 1], g_normal[s, 2] = nx, ny, nz
+            g_uv[s, 0], g_uv[s, 1] = u, v
+            ex, ey, ez = positions[ib, 0] - px0, positions[ib, 1] - py0, positions[ib, 2] - pz0
+            fx, fy, fz = positions[ic, 0] - px0, positions[ic, 1] - py0, positions[ic, 2] - pz0
+            gx, gy, gz = ey * fz - ez * fy, ez * fx - ex * fz, ex * fy - ey * fx
+            glen = math.sqrt(gx * gx + gy * gy + gz * gz)
+            if glen > 0.0:
+                g_geo[s, 0], g_geo[s, 1], g_geo[s, 2] = gx / glen, gy / glen, gz / glen

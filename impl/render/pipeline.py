@@ -37,13 +37,13 @@ class Frame:
     """The submitted objects of one frame, packed into flat arrays for the compiled kernels."""
     fixture_index: np.ndarray      # (O,) index of each packed object in scene.objects
     tri_offset: np.ndarray         # (O,) first packed triangle of each object
+    vert_range: np.ndarray         # (O, 2) packed vertex range [start, stop) of each object
     positions: np.ndarray          # (V, 3) world
     normals: np.ndarray            # (V, 3) world unit shading normals (face normals if none)
     uvs: np.ndarray                # (V, 2)
     clip: np.ndarray               # (V, 4)
     tris: np.ndarray               # (F, 3) int32, winding reversed for mirrored objects
     tri_obj: np.ndarray            # (F,) int32 packed object of each triangle
-    face_normals: np.ndarray       # (F, 3) world geometric normals (outward)
     obj_int: np.ndarray            # (O, OBJ_INT_COLUMNS) int64
     obj_f: np.ndarray              # (O, OBJ_FLOAT_COLUMNS) float64
     texels: np.ndarray
@@ -52,7 +52,8 @@ class Frame:
     transparent: np.ndarray        # (F_transparent,) int64 in fixture order
 
 
-def _face_normals(positions, tris):
+def face_normals(positions, tris):
+    """Unit geometric normals cross(p1 - p0, p2 - p0) of triangles (0 when degenerate)."""
     p0, p1, p2 = positions[tris[:, 0]], positions[tris[:, 1]], positions[tris[:, 2]]
     n = np.cross(p1 - p0, p2 - p0)
     length = np.linalg.norm(n, axis=1, keepdims=True)
@@ -66,15 +67,16 @@ def _check_indices(obj):
         raise ValueError(f"object {obj.name!r}: expected (F, 3) indices in [0, {nv}), got shape "
                          f"{idx.shape}" + (f" with range [{idx.min()}, {idx.max()}]" if idx.size else "")
                          + "; fix the mesh's index list")
-    return idx.astype(np.int64)
+    return idx.astype(np.int32, copy=False)
 
 
 def pack_frame_geometry(scene, order, view_clip) -> Frame:
     """Transform and pack the objects ``order`` (fixture indices) of ``scene``."""
-    parts = {k: [] for k in ("pos", "nrm", "uv", "clip", "tris", "tri_obj", "fn")}
+    parts = {k: [] for k in ("pos", "nrm", "uv", "clip", "tris", "tri_obj")}
     obj_int = np.zeros((len(order), OBJ_INT_COLUMNS), np.int64)
     obj_f = np.zeros((len(order), OBJ_FLOAT_COLUMNS))
     tri_offset = np.zeros(len(order), np.int64)
+    vert_range = np.zeros((len(order), 2), np.int64)
     textures, tex_index = [], {}
     nv = nf = 0
     for o, k in enumerate(order):
@@ -83,22 +85,21 @@ def pack_frame_geometry(scene, order, view_clip) -> Frame:
         pos, nrm, mirrored = model_to_world(obj)
         if mirrored:
             idx = idx[:, [0, 2, 1]]
-        clip = np.concatenate([pos, np.ones((len(pos), 1))], axis=1) @ view_clip
+        clip = pos @ view_clip[:3] + view_clip[3]
         uv = np.zeros((len(pos), 2)) if obj.uvs is None else np.asarray(obj.uvs, np.float64)
-        fn = _face_normals(pos, idx)
         if nrm is None:  # detach: every corner its own vertex with the face normal (contract D)
             flat = idx.reshape(-1)
+            nrm = np.repeat(face_normals(pos, idx), 3, axis=0)
             pos, clip, uv = pos[flat], clip[flat], uv[flat]
-            nrm = np.repeat(fn, 3, axis=0)
-            idx = np.arange(len(flat), dtype=np.int64).reshape(-1, 3)
+            idx = np.arange(len(flat), dtype=np.int32).reshape(-1, 3)
         parts["pos"].append(pos)
         parts["nrm"].append(nrm)
         parts["uv"].append(uv)
         parts["clip"].append(clip)
         parts["tris"].append(idx + nv)
         parts["tri_obj"].append(np.full(len(idx), o, np.int32))
-        parts["fn"].append(fn)
         tri_offset[o] = nf
+        vert_range[o] = nv, nv + len(pos)
         nv += len(pos)
         nf += len(idx)
         mat = obj.material
@@ -119,17 +120,24 @@ def pack_frame_geometry(scene, order, view_clip) -> Frame:
         obj_f[o, O_CUTOFF] = mat.alpha_cutoff
 
     def cat(key, width, dtype=np.float64):
-        return (np.ascontiguousarray(np.concatenate(parts[key]), dtype=dtype) if parts[key]
-                else np.zeros((0, width) if width else 0, dtype))
+        if not parts[key]:
+            return np.zeros((0, width) if width else 0, dtype)
+        joined = parts[key][0] if len(parts[key]) == 1 else np.concatenate(parts[key])
+        return np.ascontiguousarray(joined, dtype=dtype)
 
     tri_obj = cat("tri_obj", 0, np.int32)
-    transparent_obj = obj_f[:, O_OPACITY] < 1.0
-    is_transparent = transparent_obj[tri_obj] if len(order) else np.zeros(0, bool)
+    ends = np.append(tri_offset[1:], nf)
+
+    def triangles_of(objs):
+        return np.concatenate([np.arange(tri_offset[o], ends[o], dtype=np.int64) for o in objs]) \
+            if len(objs) else np.zeros(0, np.int64)
+
+    transparent = obj_f[:, O_OPACITY] < 1.0
     texels, tex_info = pack_textures(textures)
-    return Frame(np.asarray(order, np.int64), tri_offset, cat("pos", 3), cat("nrm", 3), cat("uv", 2),
-                 cat("clip", 4), cat("tris", 3, np.int32), tri_obj, cat("fn", 3), obj_int, obj_f,
-                 texels, tex_info, np.flatnonzero(~is_transparent).astype(np.int64),
-                 np.flatnonzero(is_transparent).astype(np.int64))
+    return Frame(np.asarray(order, np.int64), tri_offset, vert_range, cat("pos", 3), cat("nrm", 3),
+                 cat("uv", 2), cat("clip", 4), cat("tris", 3, np.int32), tri_obj, obj_int, obj_f,
+                 texels, tex_info, triangles_of(np.flatnonzero(~transparent)),
+                 triangles_of(np.flatnonzero(transparent)))
 
 
 def _select(scene, objects, stats):
@@ -174,68 +182,66 @@ def _raster(frame, tri_list, buf, n_ss, width, height, directx, emit=False, capa
     return drawn, nfrag, frags
 
 
-def _shade(frame, lit, frags, color, blend, want_g):
-    """Run the fragment kernel; ``lit`` = (face_diff, face_spec, vert_diff, vert_spec, vert_fog,
-    lights, frame constants). Returns the G-buffer attributes per fragment when ``want_g``."""
-    sample, tri, b1, b2 = frags
-    n = len(tri) if want_g else 0
-    g = (np.zeros((n, 3)), np.zeros((n, 2)), np.zeros((n, 3)))
-    shade_fragments(sample, tri, b1, b2, blend, color, frame.tris, frame.tri_obj, frame.positions,
-                    frame.normals, frame.uvs, *lit[:5], frame.obj_int, frame.obj_f, frame.texels,
-                    frame.tex_info, lit[5], lit[6], want_g, *g)
-    return g
+def _shade(frame, lit, frags, color, blend, gbuf=None, dense_buf=None):
+    """Run the fragment kernel on fragment arrays ``frags`` = (sample, tri, b1, b2), or on every
+    sample of ``dense_buf`` (a _Buffers); ``lit`` = (face_diff, face_spec, vert_diff, vert_spec,
+    vert_fog, lights, frame constants); ``gbuf``: a _GBuffer to fill (dense only)."""
+    if dense_buf is not None:
+        frags = (np.zeros(0, np.int64), dense_buf.tri.reshape(-1), dense_buf.b1.reshape(-1),
+                 dense_buf.b2.reshape(-1))
+    g = gbuf if gbuf is not None else _GBuffer(0)
+    depth = dense_buf.depth.reshape(-1) if gbuf is not None else np.zeros(0)
+    shade_fragments(dense_buf is not None, *frags, blend, color, frame.tris, frame.tri_obj,
+                    frame.positions, frame.normals, frame.uvs, *lit[:5], frame.obj_int, frame.obj_f,
+                    frame.texels, frame.tex_info, lit[5], lit[6], gbuf is not None, depth,
+                    (frame.fixture_index + 1).astype(np.int32), frame.tri_offset.astype(np.int32),
+                    g.depth, g.ids, g.normal, g.geo_normal, g.uv, g.albedo)
+
+
+class _GBuffer:
+    """Flat per-sample G-buffer arrays written by the fragment kernel (contract E)."""
+
+    def __init__(self, n):
+        self.depth = np.full(n, np.inf, np.float32)
+        self.ids = np.zeros((n, 2), np.int32)
+        self.ids[:, 1] = -1
+        self.normal, self.geo_normal = np.zeros((n, 3), np.float32), np.zeros((n, 3), np.float32)
+        self.uv, self.albedo = np.zeros((n, 2), np.float32), np.zeros((n, 3), np.float32)
+
+    def as_dict(self, height, width):
+        return {"depth": self.depth.reshape(height, width),
+                "normal": self.normal.reshape(height, width, 3),
+                "geo_normal": self.geo_normal.reshape(height, width, 3),
+                "uv": self.uv.reshape(height, width, 2),
+                "object_id": np.ascontiguousarray(self.ids[:, 0]).reshape(height, width),
+                "triangle_id": np.ascontiguousarray(self.ids[:, 1]).reshape(height, width),
+                "albedo": self.albedo.reshape(height, width, 3)}
 
 
 def _vertex_and_face_lighting(frame, lights, consts):
     """Gouraud: v_diff, v_spec, fog at the vertices of Gouraud objects; flat: the same at the
     centroids of the triangles of flat objects (with the face normal). Others stay 0."""
-    shading = frame.obj_int[:, O_SHADING]
-    gls = frame.obj_f[:, O_SHININESS]
-    vert_obj = np.zeros(len(frame.positions), np.int64)
-    vert_obj[frame.tris.reshape(-1)] = np.repeat(frame.tri_obj, 3)
+    nv, nf = len(frame.positions), len(frame.tris)
     vert = [np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1)]
     face = [np.zeros((1, 3)), np.zeros((1, 3))]
-    gouraud = np.flatnonzero(shading[vert_obj] == SHADING_MODES["gouraud"]) if len(vert_obj) else []
-    if len(gouraud):
-        vert = [np.zeros((len(frame.positions), 3)), np.zeros((len(frame.positions), 3)),
-                np.zeros(len(frame.positions))]
-        d, s, f = shade_points(frame.positions[gouraud], frame.normals[gouraud],
-                               gls[vert_obj[gouraud]], lights, consts)
-        vert[0][gouraud], vert[1][gouraud], vert[2][gouraud] = d, s, f
-    flat = np.flatnonzero(shading[frame.tri_obj] == SHADING_MODES["flat"]) if len(frame.tri_obj) else []
-    if len(flat):
-        face = [np.zeros((len(frame.tris), 3)), np.zeros((len(frame.tris), 3))]
-        centroids = frame.positions[frame.tris[flat]].mean(axis=1)
-        d, s, _ = shade_points(centroids, frame.face_normals[flat], gls[frame.tri_obj[flat]],
-                               lights, consts)
-        face[0][flat], face[1][flat] = d, s
-    return (np.ascontiguousarray(face[0]), np.ascontiguousarray(face[1]), vert[0], vert[1], vert[2])
-
-
-def _gbuffer(frame, buf, g, width, height):
-    covered = buf.tri.reshape(-1) >= 0
-    tri = buf.tri.reshape(-1)[covered]
-    obj = frame.tri_obj[tri]
-
-    def scatter(values, channels, fill, dtype):
-        out = np.full((height * width,) + ((channels,) if channels else ()), fill, dtype)
-        out[covered] = values
-        return out.reshape((height, width) + ((channels,) if channels else ()))
-
-    return {
-        "depth": scatter(buf.depth.reshape(-1)[covered], 0, np.inf, np.float32),
-        "normal": scatter(g[0], 3, 0, np.float32),
-        "geo_normal": scatter(frame.face_normals[tri], 3, 0, np.float32),
-        "uv": scatter(g[1], 2, 0, np.float32),
-        "object_id": scatter(frame.fixture_index[obj] + 1, 0, 0, np.int32),
-        "triangle_id": scatter(tri - frame.tri_offset[obj], 0, -1, np.int32),
-        "albedo": scatter(g[2], 3, 0, np.float32),
-    }
-
-
-def _fragments_of(buf):
-    sample = np.flatnonzero(buf.tri.reshape(-1) >= 0)
-    return (sample, buf.tri.reshape(-1)[sample], buf.b1.reshape(-1)[sample], buf.b2.reshape(-1)[sample])
+    for o, mode in enumerate(frame.obj_int[:, O_SHADING]):
+        gls = frame.obj_f[o, O_SHININESS]
+        if mode == SHADING_MODES["gouraud"]:
+            if len(vert[2]) != nv:
+                vert = [np.zeros((nv, 3)), np.zeros((nv, 3)), np.zeros(nv)]
+            v0, v1 = frame.vert_range[o]
+            d, s, f = shade_points(frame.positions[v0:v1], frame.normals[v0:v1], gls, lights, consts)
+            vert[0][v0:v1], vert[1][v0:v1], vert[2][v0:v1] = d, s, f
+        elif mode == SHADING_MODES["flat"]:
+            if len(face[0]) != nf:
+                face = [np.zeros((nf, 3)), np.zeros((nf, 3))]
+            t0 = frame.tri_offset[o]
+            t1 = frame.tri_offset[o + 1] if o + 1 < len(frame.tri_offset) else nf
+            tris = frame.tris[t0:t1]
+            d, s, _ = shade_points(frame.positions[tris].mean(axis=1), face_normals(frame.positions, tris),
+                                   gls, lights, consts)
+            face[0][t0:t1], face[1][t0:t1] = d, s
+    return face[0], face[1], vert[0], vert[1], vert[2]
 
 
 def render(scene, *, ssaa: int | None = None, objects=None) -> RenderResult:
@@ -267,7 +273,8 @@ def render(scene, *, ssaa: int | None = None, objects=None) -> RenderResult:
     t2 = time.perf_counter()
     color = np.empty((hn * wn, 3))
     color[:] = scene.image.background
-    g = _shade(frame, lit, _fragments_of(buf), color, False, n_ss == 1)
+    g = _GBuffer(height * width)
+    _shade(frame, lit, None, color, False, g if n_ss == 1 else None, dense_buf=buf)
     t3 = time.perf_counter()
     if len(frame.transparent):
         capacity = hn * wn
@@ -278,14 +285,17 @@ def render(scene, *, ssaa: int | None = None, objects=None) -> RenderResult:
                 break
             capacity = nfrag
         drawn += t_drawn
-        _shade(frame, lit, tuple(a[:nfrag] for a in frags), color, True, False)
-    resolved = color.reshape(height, n_ss, width, n_ss, 3).mean(axis=(1, 3)).astype(np.float32)
+        _shade(frame, lit, tuple(a[:nfrag] for a in frags), color, True)
+    if n_ss == 1:
+        resolved = color.reshape(height, width, 3).astype(np.float32)
+    else:
+        resolved = color.reshape(height, n_ss, width, n_ss, 3).mean(axis=(1, 3)).astype(np.float32)
     t4 = time.perf_counter()
     if n_ss != 1:
         buf = _Buffers(height, width)
         _raster(frame, frame.opaque, buf, 1, width, height, directx)
-        g = _shade(frame, lit, _fragments_of(buf), np.zeros((height * width, 3)), False, True)
-    gbuffer = _gbuffer(frame, buf, g, width, height)
+        _shade(frame, lit, None, np.zeros((height * width, 3)), False, g, dense_buf=buf)
+    gbuffer = g.as_dict(height, width)
     t5 = time.perf_counter()
     stats.update(objects_submitted=len(order), triangles_submitted=int(len(frame.tris)),
                  triangles_drawn=int(drawn), ssaa=int(n_ss),

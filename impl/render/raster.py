@@ -68,6 +68,27 @@ def fragment_alpha(obj, b0, b1, b2, ia, ib, ic, obj_int, obj_f, uvs, texels, tex
 
 
 @njit(cache=True, error_model="numpy")
+def outcode(x, y, z, w, directx):
+    """Eq. 15.3 bits (LEFT 1, RIGHT 2, BOTTOM 4, TOP 8, NEAR 16, FAR 32); 63 if not finite."""
+    if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z) and math.isfinite(w)):
+        return 63
+    code = 0
+    if x < -w:
+        code |= 1
+    if x > w:
+        code |= 2
+    if y < -w:
+        code |= 4
+    if y > w:
+        code |= 8
+    if (z < 0.0) if directx else (z < -w):
+        code |= 16
+    if z > w:
+        code |= 32
+    return code
+
+
+@njit(cache=True, error_model="numpy")
 def rasterize(clip, tris, tri_list, tri_obj, obj_int, obj_f, uvs, texels, tex_info, directx,
               n_ss, scissor, depth, tri_buf, b1_buf, b2_buf, emit, frag_sample, frag_tri,
               frag_b1, frag_b2):
@@ -80,16 +101,31 @@ def rasterize(clip, tris, tri_list, tri_obj, obj_int, obj_f, uvs, texels, tex_in
     exceeds the capacity of the ``frag_*`` arrays (the caller then grows them and repeats).
     Returns (number of triangles that reached the rasteriser after cull and clip, fragments).
     ``scissor`` = (x0, y0, x1, y1) in pixels. Non-finite vertices drop the triangle.
+    Vertices inside the view volume are projected once; triangles with all three inside take
+    the direct path, the others are clipped (15.9.2) and fanned.
     """
     hn, wn = depth.shape
-    sx0, sy0 = max(0, scissor[0] * n_ss), max(0, scissor[1] * n_ss)
-    sx1, sy1 = min(wn, scissor[2] * n_ss), min(hn, scissor[3] * n_ss)
+    window = np.empty(4, np.int64)
+    window[0], window[1] = max(0, scissor[0] * n_ss), max(0, scissor[1] * n_ss)
+    window[2], window[3] = min(wn, scissor[2] * n_ss), min(hn, scissor[3] * n_ss)
+    nv = clip.shape[0]
+    codes = np.empty(nv, np.int64)
+    vx = np.empty(nv)
+    vy = np.empty(nv)
+    vw = np.empty(nv)
+    for v in range(nv):
+        codes[v] = outcode(clip[v, 0], clip[v, 1], clip[v, 2], clip[v, 3], directx)
+        inv = 1.0 / clip[v, 3]
+        vx[v] = (clip[v, 0] * inv * 0.5 + 0.5) * wn
+        vy[v] = (0.5 - clip[v, 1] * inv * 0.5) * hn
+        vw[v] = inv
     poly = np.empty((16, 7))
     scratch = np.empty((16, 7))
     dist = np.empty(16)
     sx = np.empty(16)
     sy = np.empty(16)
     iw = np.empty(16)
+    bary = np.empty((16, 3))
     rgba = np.empty(4)
     drawn = 0
     nfrag = 0
@@ -99,48 +135,43 @@ def rasterize(clip, tris, tri_list, tri_obj, obj_int, obj_f, uvs, texels, tex_in
         cull = obj_int[obj, O_CULL]
         cutoff = obj_f[obj, O_CUTOFF]
         ia, ib, ic = tris[t, 0], tris[t, 1], tris[t, 2]
-        code_or, code_and, finite = 0, 63, True
-        for k in range(3):
-            v = ia if k == 0 else (ib if k == 1 else ic)
-            x, y, z, w = clip[v, 0], clip[v, 1], clip[v, 2], clip[v, 3]
-            if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z) and math.isfinite(w)):
-                finite = False
-            code = 0
-            if x < -w:
-                code |= 1
-            if x > w:
-                code |= 2
-            if y < -w:
-                code |= 4
-            if y > w:
-                code |= 8
-            if (z < 0.0) if directx else (z < -w):
-                code |= 16
-            if z > w:
-                code |= 32
-            code_or |= code
-            code_and &= code
-            for c in range(4):
-                poly[k, c] = clip[v, c]
-            for c in range(3):
-                poly[k, 4 + c] = 1.0 if c == k else 0.0
-        if not finite or code_and != 0:
+        ca, cb, cc = codes[ia], codes[ib], codes[ic]
+        if (ca & cb & cc) != 0 or ca == 63 or cb == 63 or cc == 63:
             continue
-        n = 3
-        if code_or != 0:
+        if (ca | cb | cc) == 0:  # inside the view volume: no clipping, cull before any copying
+            area = (vx[ib] - vx[ia]) * (vy[ic] - vy[ia]) - (vx[ic] - vx[ia]) * (vy[ib] - vy[ia])
+            if not (area != 0.0 and math.isfinite(area)):
+                continue
+            if (cull == 1 and area < 0.0) or (cull == 2 and area > 0.0):
+                continue
+            for k in range(3):
+                v = ia if k == 0 else (ib if k == 1 else ic)
+                sx[k], sy[k], iw[k] = vx[v], vy[v], vw[v]
+                for c in range(3):
+                    bary[k, c] = 1.0 if c == k else 0.0
+            n = 3
+        else:
+            for k in range(3):
+                v = ia if k == 0 else (ib if k == 1 else ic)
+                for c in range(4):
+                    poly[k, c] = clip[v, c]
+                for c in range(3):
+                    poly[k, 4 + c] = 1.0 if c == k else 0.0
             n = clip_homogeneous(poly, 3, scratch, dist, directx)
             if n < 3:
                 continue
-        ok = True
-        for k in range(n):
-            inv = 1.0 / poly[k, 3]
-            sx[k] = (poly[k, 0] * inv * 0.5 + 0.5) * wn
-            sy[k] = (0.5 - poly[k, 1] * inv * 0.5) * hn
-            iw[k] = inv
-            if not (math.isfinite(sx[k]) and math.isfinite(sy[k]) and inv > 0.0):
-                ok = False
-        if not ok:
-            continue
+            ok = True
+            for k in range(n):
+                inv = 1.0 / poly[k, 3]
+                sx[k] = (poly[k, 0] * inv * 0.5 + 0.5) * wn
+                sy[k] = (0.5 - poly[k, 1] * inv * 0.5) * hn
+                iw[k] = inv
+                for c in range(3):
+                    bary[k, c] = poly[k, 4 + c]
+                if not (math.isfinite(sx[k]) and math.isfinite(sy[k]) and inv > 0.0):
+                    ok = False
+            if not ok:
+                continue
         counted = False
         for f in range(1, n - 1):
             i0, i1, i2 = 0, f, f + 1
@@ -158,10 +189,10 @@ def rasterize(clip, tris, tri_list, tri_obj, obj_int, obj_f, uvs, texels, tex_in
             tl0 = is_top_left(x1, y1, x2, y2)
             tl1 = is_top_left(x2, y2, x0, y0)
             tl2 = is_top_left(x0, y0, x1, y1)
-            px_lo = max(sx0, int(math.ceil(min(x0, x1, x2) - 0.5)))
-            px_hi = min(sx1 - 1, int(math.floor(max(x0, x1, x2) - 0.5)))
-            py_lo = max(sy0, int(math.ceil(min(y0, y1, y2) - 0.5)))
-            py_hi = min(sy1 - 1, int(math.floor(max(y0, y1, y2) - 0.5)))
+            px_lo = max(window[0], int(math.ceil(min(x0, x1, x2) - 0.5)))
+            px_hi = min(window[2] - 1, int(math.floor(max(x0, x1, x2) - 0.5)))
+            py_lo = max(window[1], int(math.ceil(min(y0, y1, y2) - 0.5)))
+            py_hi = min(window[3] - 1, int(math.floor(max(y0, y1, y2) - 0.5)))
             for py in range(py_lo, py_hi + 1):
                 cy = py + 0.5
                 for px in range(px_lo, px_hi + 1):
@@ -179,14 +210,14 @@ def rasterize(clip, tris, tri_list, tri_obj, obj_int, obj_f, uvs, texels, tex_in
                     s = q0 + q1 + q2
                     if not s > 0.0:
                         continue
-                    z = 1.0 / s * (e0 + e1 + e2)
+                    z = (e0 + e1 + e2) / s
                     if not z < depth[py, px]:
                         continue
                     q0, q1, q2 = q0 / s, q1 / s, q2 / s
-                    ob0 = q0 * poly[i0, 4] + q1 * poly[i1, 4] + q2 * poly[i2, 4]
-                    ob1 = q0 * poly[i0, 5] + q1 * poly[i1, 5] + q2 * poly[i2, 5]
-                    ob2 = q0 * poly[i0, 6] + q1 * poly[i1, 6] + q2 * poly[i2, 6]
+                    ob1 = q0 * bary[i0, 1] + q1 * bary[i1, 1] + q2 * bary[i2, 1]
+                    ob2 = q0 * bary[i0, 2] + q1 * bary[i1, 2] + q2 * bary[i2, 2]
                     if cutoff > 0.0 or emit:
+                        ob0 = q0 * bary[i0, 0] + q1 * bary[i1, 0] + q2 * bary[i2, 0]
                         alpha = fragment_alpha(obj, ob0, ob1, ob2, ia, ib, ic, obj_int, obj_f,
                                                uvs, texels, tex_info, rgba)
                         if alpha < cutoff:

@@ -47,8 +47,12 @@ def model_to_world(obj) -> tuple[np.ndarray, np.ndarray | None, bool]:
     positions = (np.asarray(obj.positions, dtype=np.float64) * scale) @ rot + np.asarray(obj.position)
     normals = None
     if obj.normals is not None:
-        normals = (np.asarray(obj.normals, dtype=np.float64) / scale) @ rot
-        length = np.linalg.norm(normals, axis=1, keepdims=True)
-        normals = np.divide(normals, length, out=np.zeros_like(normals), where=length > 0)
+        normals = np.asarray(obj.normals, dtype=np.float64)
+        if np.all(np.abs(scale) == abs(scale[0])):   # similarity: normals rotate, stay unit
+            normals = normals @ (rot * np.sign(scale)[:, None])
+        else:
+            normals = (normals / scale) @ rot
+            length = np.linalg.norm(normals, axis=1, keepdims=True)
+            normals = np.divide(normals, length, out=np.zeros_like(normals), where=length > 0)
     mirrored = bool(np.prod(np.sign(scale)) * np.linalg.det(rot) < 0)
     return positions, normals, mirrored
