@@ -172,13 +172,15 @@ def main():
 
 Command: `python tests/benchmarks/bench_geometry.py --pairs {n} --repeats {repeats}` (best of {repeats}
 after a warm-up call). Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()},
-numpy {np.__version__}. impl kernels are numba, single-threaded, float64. Other jobs may share the
-machine: read the ratios, not the absolute times.
+numpy {np.__version__}, load average at the end {os.getloadavg()[0]:.1f}. impl kernels are numba,
+single-threaded, float64. Other jobs may share the machine: read the ratios, not the absolute times.
 
 ## Single-triangle batch: {n:,} rays x 1 triangle (about {hit_rate:.0%} hit), two-sided
 
 Mitsuba variant used: **{variant}**{" (first call incl. JIT: %.0f ms)" % (mi_first * 1e3) if mi_first else ""}.
 Hit/miss agreement with numpy: {agree_numpy:.6f}; with Mitsuba: {agree_mi:.6f} (float32 on edges).
+Mitsuba's figure includes its full `SurfaceInteraction3f` and runs on every core (Dr.Jit LLVM
+thread pool) in float32; impl runs one thread in float64 and returns t and barycentrics.
 
 | implementation | ms / call | M pairs/s | x numpy | x Mitsuba |
 |---|---|---|---|---|
