@@ -270,9 +270,9 @@ def teapot(subdivisions=8):
 
     Each patch is tessellated into ``subdivisions x subdivisions`` quads; triangles that
     collapse at the poles are removed; coincident vertices are welded where their uvs agree
-    (uvs are per part: u around, v down each part's patch grid, not mirrored from outside). Vertex normals are the
-    angle-weighted average over *all* coincident corners, so shading is smooth across
-    patch seams and at the poles.
+    (uvs are per part: u around, v down each part's patch grid, not mirrored from outside).
+    Vertex normals are the angle-weighted average over *all* coincident corners, so
+    shading is smooth across patch seams and at the poles.
     """
     if not isinstance(subdivisions, (int, np.integer)) or subdivisions < 1:
         raise ValueError(f"subdivisions: expected an integer >= 1, got {subdivisions!r}")

@@ -166,12 +166,10 @@ PARTS = {
 
 
 def bernstein3(t):
-    """Cubic Bernstein basis ``(..., 4)`` and its derivative at parameters ``t``."""
+    """Cubic Bernstein basis ``(..., 4)`` at parameters ``t``."""
     t = np.asarray(t, dtype=np.float64)[..., None]
     s = 1.0 - t
-    basis = np.concatenate([s**3, 3 * s * s * t, 3 * s * t * t, t**3], axis=-1)
-    deriv = np.concatenate([-3 * s * s, 3 * s * s - 6 * s * t, 6 * s * t - 3 * t * t, 3 * t * t], axis=-1)
-    return basis, deriv
+    return np.concatenate([s**3, 3 * s * s * t, 3 * s * t * t, t**3], axis=-1)
 
 
 def evaluate_patches(n):
@@ -180,6 +178,6 @@ def evaluate_patches(n):
     Axis 1 walks the patch's rows i (down the profile), axis 2 its columns j (around).
     """
     t = np.linspace(0.0, 1.0, n + 1)
-    basis, _ = bernstein3(t)
+    basis = bernstein3(t)
     control = POINTS[PATCHES].reshape(32, 4, 4, 3)
     return np.einsum("ai,bj,pijc->pabc", basis, basis, control)
