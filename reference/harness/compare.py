@@ -211,13 +211,16 @@ def stable_mask(test_gb: dict, ref_gb: dict, ssaa: int = 1) -> np.ndarray:
 # --------------------------------------------------------------------------- statistics (pbr)
 
 def ztest_metrics(test: np.ndarray, mean: np.ndarray, variance: np.ndarray, spp: int,
-                  params: dict) -> tuple[dict, dict]:
+                  params: dict, dof: int | None = None) -> tuple[dict, dict]:
     """Per-pixel two-sided z-test of ``test`` against the golden mean, with the golden's
     standard error ``sqrt(max(var, variance_floor) / spp)``; Sidak correction over all
     pixel-channels (family-wise false-positive rate ``alpha``), as Mitsuba's test_renders.
-    A pixel passes when all of its channels pass. Also the bias of the mean error
-    (relative to the golden's mean) and the Benjamini-Hochberg rejection count (info)."""
-    from scipy.special import erfc, ndtri
+    A pixel passes when all of its channels pass. When the variance was *estimated* from
+    ``dof + 1`` independent images (meta.json ``pbr.images``), the statistic follows Student's
+    t with ``dof`` degrees of freedom, whose heavier tails set the critical value instead of
+    the normal's. Also the bias of the mean error (relative to the golden's mean) and the
+    Benjamini-Hochberg rejection count (info)."""
+    from scipy import stats
 
     test, mean = _check_pair(test, mean, "pbr")
     variance = np.asarray(variance, np.float64)
@@ -231,9 +234,10 @@ def ztest_metrics(test: np.ndarray, mean: np.ndarray, variance: np.ndarray, spp:
     z = np.where(np.isfinite(z), z, np.inf)
     n = z.size
     alpha_pixel = -math.expm1(math.log1p(-alpha) / n)       # Sidak: 1 - (1 - alpha)^(1/n)
-    z_crit = float(-ndtri(alpha_pixel / 2))
+    dist = stats.norm if dof is None else stats.t(dof)
+    z_crit = float(dist.isf(alpha_pixel / 2))
     accept = np.all(z <= z_crit, axis=-1)
-    p = erfc(z / math.sqrt(2)).ravel()
+    p = (2 * dist.sf(z)).ravel()
     ranked = np.sort(p)
     below = ranked <= alpha * np.arange(1, n + 1) / n
     bh = int(np.nonzero(below)[0].max() + 1) if below.any() else 0
@@ -241,7 +245,7 @@ def ztest_metrics(test: np.ndarray, mean: np.ndarray, variance: np.ndarray, spp:
     gmean = float(np.mean(mean))
     m = {"z_pass_fraction": float(accept.mean()), "z_max": float(z.max()),
          "z_mean": float(z.mean()), "z_critical": z_crit, "alpha_pixel": alpha_pixel,
-         "bh_rejections": bh, "spp": int(spp),
+         "bh_rejections": bh, "spp": int(spp), "dof": math.inf if dof is None else int(dof),
          "bias": float(np.mean(diff)),
          "bias_relative": abs(float(np.mean(diff))) / max(abs(gmean), 1e-12),
          "bias_z": float(np.mean(diff) / max(math.sqrt(np.sum(se ** 2)) / n, 1e-30))}
@@ -261,7 +265,7 @@ def evaluate_gates(policy: Policy, metrics: dict) -> list[dict]:
 
 
 def compare_pass(pass_name: str, policy: Policy, impl, golden, *, ssaa: int = 1,
-                 spp: int | None = None, flip: bool = True) -> Comparison:
+                 spp: int | None = None, dof: int | None = None, flip: bool = True) -> Comparison:
     """Compare one pass. ``impl`` has ``color`` and ``gbuffer`` (contract E); ``golden`` has
     ``gbuffer``, ``book``, ``pbr``, ``pbr_variance`` (contract F)."""
     p = policy.params
@@ -283,7 +287,7 @@ def compare_pass(pass_name: str, policy: Policy, impl, golden, *, ssaa: int = 1,
         data_range = max(1.0, float(np.nanmax(ref_img)))
         metrics, maps = image_metrics(test_img, ref_img, tolerance=p["tolerance"],
                                       data_range=data_range, flip=flip)
-        zm, zmaps = ztest_metrics(test_img, ref_img, golden.pbr_variance, spp or 0, p)
+        zm, zmaps = ztest_metrics(test_img, ref_img, golden.pbr_variance, spp or 0, p, dof)
         metrics.update(zm)
         maps.update(zmaps)
     else:

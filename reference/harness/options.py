@@ -81,8 +81,9 @@ class Policy:
 
 # ---------------------------------------------------------------------------------------------
 # Defaults. Thresholds were chosen from the measured impl-vs-golden agreement over the whole
-# canonical scene set (see tests/benchmarks/results/harness.md, "Threshold calibration"), with
-# a margin, while every negative control in tests/harness/test_negative_controls.py still fails.
+# canonical scene set (tests/benchmarks/bench_harness_calibration.py; figures in
+# tests/benchmarks/results/harness.md), with a margin of >= 2x where the set allows, while every
+# negative control in tests/harness/test_negative_controls.py still fails by a wide margin.
 # ---------------------------------------------------------------------------------------------
 
 DEFAULT_PARAMS: dict[str, dict[str, Param]] = {
@@ -125,37 +126,45 @@ DEFAULT_PARAMS: dict[str, dict[str, Param]] = {
 
 DEFAULT_GATES: dict[str, tuple[Gate, ...]] = {
     "gbuffer": (
-        Gate("id_mismatch_fraction", "max", 2e-3, 0.0, "fraction of pixels",
-             "object ids differ only where a pixel centre ties on a silhouette edge "
-             "(~1e-3 of pixels at most); a 1 px shift mismatches a whole outline"),
+        Gate("id_mismatch_fraction", "max", 1e-3, 0.0, "fraction of pixels",
+             "object ids differ only where a pixel centre ties on a silhouette edge; "
+             "measured worst 8e-5 (ch15_ssaa); a 1 px shift mismatches whole outlines"),
         Gate("depth_bad_fraction", "max", 1e-3, 0.0, "fraction of id-agreeing pixels",
-             "pixels whose relative depth error exceeds depth_tolerance"),
-        Gate("normal_bad_fraction", "max", 5e-3, 0.0, "fraction of id-agreeing pixels",
-             "pixels whose shading-normal angle error exceeds normal_tolerance_deg; flat "
-             "shading ties on shared edges of one object account for a few per mille"),
-        Gate("uv_bad_fraction", "max", 5e-3, 0.0, "fraction of id-agreeing pixels",
-             "pixels whose uv error exceeds uv_tolerance (seams and edge ties)"),
-        Gate("albedo_bad_fraction", "max", 5e-3, 0.0, "fraction of id-agreeing pixels",
-             "pixels whose albedo error exceeds albedo_tolerance (nearest-texel ties)"),
+             "pixels whose relative depth error exceeds depth_tolerance; measured worst 3.7e-4 "
+             "(ch15_alpha_test, grazing plane); a 1 px shift: 0.8"),
+        Gate("normal_bad_fraction", "max", 1e-3, 0.0, "fraction of id-agreeing pixels",
+             "pixels whose shading-normal angle error exceeds normal_tolerance_deg (flat-shading "
+             "ties on shared edges); measured worst 0"),
+        Gate("uv_bad_fraction", "max", 1e-3, 0.0, "fraction of id-agreeing pixels",
+             "pixels whose uv error exceeds uv_tolerance (seams and edge ties); measured worst 0"),
+        Gate("albedo_bad_fraction", "max", 1e-3, 0.0, "fraction of id-agreeing pixels",
+             "pixels whose albedo error exceeds albedo_tolerance (nearest-texel ties); "
+             "measured worst 0; a 2 % albedo change: 1.0"),
     ),
     "book": (
         Gate("max_abs_error_stable", "max", 2e-3, 0.0, "linear RGB",
              "max abs error over pixels whose object and triangle ids agree in both G-buffers "
-             "(edge ties excluded; they are gated by over_tolerance_fraction)"),
-        Gate("mean_abs_error", "max", 1e-3, 0.0, "linear RGB", "mean over all pixels/channels"),
-        Gate("over_tolerance_fraction", "max", 5e-3, 0.0, "fraction of pixels",
-             "pixels with any channel off by more than `tolerance` (edge ties only)"),
-        Gate("ssim", "min", 0.995, 1.0, "SSIM", "mean SSIM, data_range 1"),
+             "(edge ties excluded; they are gated by over_tolerance_fraction); measured worst "
+             "8.5e-4 (ch10_orientations, float32 specular); a 2 % albedo change: 1.9e-2"),
+        Gate("mean_abs_error", "max", 2e-4, 0.0, "linear RGB",
+             "mean over all pixels and channels; measured worst 2.1e-5 (ch15_ssaa)"),
+        Gate("over_tolerance_fraction", "max", 2e-3, 0.0, "fraction of pixels",
+             "pixels with any channel off by more than `tolerance` (edge ties only); measured "
+             "worst 2.2e-4 (ch15_ssaa)"),
+        Gate("ssim", "min", 0.999, 1.0, "SSIM",
+             "mean SSIM, data_range 1; measured worst 0.99997; a 1 px shift: 0.978"),
     ),
     "pbr": (
         Gate("z_pass_fraction", "min", 0.99, 1.0, "fraction of pixels",
-             "pixels accepted by the Sidak-corrected z-test (Mitsuba requires 99.75 %; "
-             "impl samples pixel centres, Mitsuba integrates the pixel, so silhouette pixels "
-             "are rejected legitimately)"),
+             "pixels accepted by the Sidak-corrected z-test (Mitsuba requires 99.75 %; impl "
+             "samples pixel centres while Mitsuba integrates the pixel, so silhouette and texel-"
+             "edge pixels are rejected legitimately); measured worst 0.996; 2 % albedo: 0.83"),
         Gate("bias_relative", "max", 5e-3, 0.0, "relative",
-             "|mean(impl - golden)| / mean(golden) over the image: systematic error that "
-             "noise could hide per pixel"),
-        Gate("ssim", "min", 0.95, 1.0, "SSIM", "mean SSIM against the noisy mean, data_range 1"),
+             "|mean(impl - golden)| / mean(golden) over the image: systematic error that noise "
+             "could hide per pixel; measured worst 1.1e-3; a 2 % albedo change: 2e-2"),
+        Gate("ssim", "min", 0.9, 1.0, "SSIM",
+             "mean SSIM against the noisy 256-spp mean, data_range max(1, golden max); "
+             "measured worst 0.957 (noise, not structure)"),
     ),
 }
 

@@ -70,11 +70,33 @@ def golden_report_dir(request) -> Path:
     return request.config.pluginmanager.get_plugin("golden-harness").report_dir
 
 
+@pytest.fixture
+def golden_dir(request) -> Path:
+    """The goldens folder this session compares against (``--golden-dir``)."""
+    return request.config.pluginmanager.get_plugin("golden-harness").golden_dir
+
+
+@pytest.fixture
+def scenes_dir(request) -> Path:
+    """The scene fixtures folder of this session (``--scenes-dir``)."""
+    return request.config.pluginmanager.get_plugin("golden-harness").scenes_dir
+
+
 def _load_callable(spec: str):
     module, _, attr = spec.partition(":")
     if not attr:
         raise pytest.UsageError(f"harness option: expected 'module:function', got {spec!r}")
     return getattr(importlib.import_module(module), attr)
+
+
+def pbr_sampling(meta: dict) -> tuple[int | None, int | None]:
+    """(spp, degrees of freedom of the variance estimate) of a golden's pbr pass: meta.json's
+    ``pbr.spp`` (else ``spp``) and ``pbr.images - 1`` when the variance was estimated from
+    that many independent images (else None: treated as known)."""
+    pbr = meta.get("pbr") if isinstance(meta.get("pbr"), dict) else {}
+    spp = pbr.get("spp", meta.get("spp"))
+    images = pbr.get("images")
+    return spp, (int(images) - 1 if isinstance(images, int) and images > 1 else None)
 
 
 class XdistMerge:
@@ -196,8 +218,9 @@ class Harness:
             impl, dt = self.render(scene)
             record["timings"]["render"] = dt
             t = time.perf_counter()
+            spp, dof = pbr_sampling(golden.meta)
             comp = compare_pass(pass_name, policy, impl, golden, ssaa=scene.image.ssaa,
-                                spp=golden.meta.get("spp"))
+                                spp=spp, dof=dof)
             record["timings"]["compare"] = time.perf_counter() - t
             self.timings["comparisons"] += record["timings"]["compare"]
             record.update(metrics=comp.metrics, gates=comp.gates, status=comp.status,

@@ -27,8 +27,9 @@ def test_override_threshold_param_and_disable():
 
 
 def test_defaults_are_not_mutated_by_overrides():
+    default = {g.metric: g for g in options.DEFAULT_GATES["book"]}["ssim"].threshold
     options.resolve({"book": {"ssim": 0.5}}, "book")
-    assert {g.metric: g for g in options.resolve({}, "book").gates}["ssim"].threshold == 0.995
+    assert {g.metric: g for g in options.resolve({}, "book").gates}["ssim"].threshold == default != 0.5
 
 
 @pytest.mark.parametrize("compare, needle", [
