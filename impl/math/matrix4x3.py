@@ -202,10 +202,8 @@ class Matrix4x3:
         self.tx, self.ty, self.tz = t
         return self
 
-    def __rmul__(self, p):
-        """``p * M`` for a Vector3 point p: p M3x3 + t."""
-        if type(p) is not Vector3:
-            return NotImplemented
+    def _transform_point(self, p):
+        """``p * M`` for a Vector3 point p (called by ``Vector3.__mul__``): p M3x3 + t."""
         x, y, z = p.x, p.y, p.z
         return _vec(x * self.m11 + y * self.m21 + z * self.m31 + self.tx,
                     x * self.m12 + y * self.m22 + z * self.m32 + self.ty,

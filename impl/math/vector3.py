@@ -69,12 +69,16 @@ class Vector3:
         return _new(self.x - a.x, self.y - a.y, self.z - a.z)
 
     def __mul__(self, a):
-        """``v * w``: dot product; ``v * k``: scale; anything else (Matrix4x3) is delegated."""
+        """``v * w``: dot product; ``v * k``: scale; ``p * M`` (a Matrix4x3): transform the point
+        (dispatched directly to ``M._transform_point``, cheaper than Python's reflected ``__rmul__``)."""
         if type(a) is Vector3:
             return self.x * a.x + self.y * a.y + self.z * a.z
         if type(a) is float or type(a) is int:
             return _new(self.x * a, self.y * a, self.z * a)
-        return NotImplemented
+        transform = getattr(a, "_transform_point", None)
+        if transform is None:
+            return NotImplemented
+        return transform(self)
 
     def __rmul__(self, k):
         if type(k) is float or type(k) is int:
