@@ -21,29 +21,34 @@ import numpy as np
 
 from impl.geometry import intersect_rays_triangles
 
-__all__ = ["TriangleBSP", "build_triangle_bsp", "split_triangle"]
+__all__ = ["TriangleBSP", "build_triangle_bsp", "split_triangles"]
 
 
-def split_triangle(tri: np.ndarray, dist: np.ndarray, eps: float):
-    """Split triangle ``(3, 3)`` with signed vertex distances ``dist`` into its front and back
-    pieces (lists of ``(3, 3)`` triangles, fan-triangulated, winding kept)."""
-    front, back = [], []
-    for i in range(3):
-        j = (i + 1) % 3
-        a, da, b, db = tri[i], dist[i], tri[j], dist[j]
-        if da >= -eps:
-            front.append(a)
-        if da <= eps:
-            back.append(a)
-        if (da > eps and db < -eps) or (da < -eps and db > eps):
-            p = a + (da / (da - db)) * (b - a)
-            front.append(p)
-            back.append(p)
-
-    def fan(poly):
-        return [np.array([poly[0], poly[k], poly[k + 1]]) for k in range(1, len(poly) - 1)]
-
-    return fan(front), fan(back)
+def split_triangles(tris: np.ndarray, dist: np.ndarray, eps: float):
+    """Split triangles ``(m, 3, 3)`` with signed vertex distances ``dist`` ``(m, 3)`` along the
+    plane (Sutherland-Hodgman on each side, then a fan): ``(front, front_owner, back,
+    back_owner)``, the pieces ``(p, 3, 3)`` with the row of the triangle each came from. Pieces
+    keep the winding; vertices within ``eps`` of the plane go to both sides."""
+    tris, dist = np.asarray(tris, float).reshape(-1, 3, 3), np.asarray(dist, float).reshape(-1, 3)
+    nxt = [1, 2, 0]
+    da, db = dist, dist[:, nxt]
+    crossing = ((da > eps) & (db < -eps)) | ((da < -eps) & (db > eps))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.where(crossing, da / (da - db), 0.0)
+    cuts = tris + s[..., None] * (tris[:, nxt] - tris)                  # (m, 3, 3) edge points
+    out = []
+    for keep in (da >= -eps, da <= eps):                               # front side, back side
+        pts = np.stack([tris, cuts], axis=2).reshape(-1, 6, 3)          # v0, cut01, v1, cut12, ...
+        valid = np.stack([keep, crossing], axis=2).reshape(-1, 6)
+        order = np.argsort(~valid, axis=1, kind="stable")               # valid points first
+        pts = np.take_along_axis(pts, order[..., None], axis=1)
+        count = valid.sum(axis=1)
+        first = count >= 3
+        second = count >= 4
+        pieces = np.concatenate([pts[first][:, [0, 1, 2]], pts[second][:, [0, 2, 3]]])
+        owner = np.concatenate([np.flatnonzero(first), np.flatnonzero(second)])
+        out += [pieces, owner]
+    return tuple(out)
 
 
 @dataclass(frozen=True)
@@ -124,35 +129,61 @@ class TriangleBSP:
             if len(t) and t.min() < best[0]:
                 best[0], best[1] = float(t.min()), int(src[np.argmin(t)])
 
-        def visit(k, t0, t1):
+        # Depth-first with an explicit stack (trees of curved meshes can be hundreds deep):
+        # ("visit", node, t0, t1) and ("plane", node, t_plane, t1) = "after the near side".
+        stack = [("visit", 0, 0.0, float(min_t))] if self.node_count else []
+        while stack:
+            kind, k, t0, t1 = stack.pop()
+            if kind == "plane":
+                if best[0] < t0:
+                    continue                  # a hit nearer than the plane: skip the far side
+                test_node(k)
+                entered = self.front[k] if float(delta @ self.normal[k]) > 0 else self.back[k]
+                stack.append(("visit", entered, t0, min(t1, best[0])))
+                continue
             if k < 0 or t0 > t1:
-                return
+                continue
             best[2] += 1
             n, d = self.normal[k], self.d[k]
             denom = float(delta @ n)
             start = float(org @ n - d) + t0 * denom
             if denom == 0.0:                  # parallel: stays on its side (both if in the plane)
                 if start >= 0:
-                    visit(self.front[k], t0, t1)
+                    stack.append(("visit", self.front[k], t0, t1))
                 if start <= 0:
-                    visit(self.back[k], t0, t1)
-                return
+                    stack.append(("visit", self.back[k], t0, t1))
+                continue
             t_plane = (d - float(org @ n)) / denom
             entered, left = (self.front[k], self.back[k]) if denom > 0 else (self.back[k], self.front[k])
             if t_plane < t0:                  # crossed before the segment starts
-                visit(entered, t0, t1)
+                stack.append(("visit", entered, t0, t1))
             elif t_plane > t1:                # crosses after it ends
-                visit(left, t0, t1)
-            else:                             # near side, the plane's triangles, far side
-                visit(left, t0, t_plane)
-                if best[0] < t_plane:
-                    return
-                test_node(k)
-                visit(entered, t_plane, min(t1, best[0]))
-
-        if self.node_count:
-            visit(0, 0.0, float(min_t))
+                stack.append(("visit", left, t0, t1))
+            else:                             # near side, then the plane's triangles, far side
+                stack.append(("plane", k, t_plane, t1))
+                stack.append(("visit", left, t0, t_plane))
         return best[0], best[1], best[2]
+
+
+class _Fragments:
+    """Growable arrays of fragments: vertices, unit normals, source triangle ids."""
+
+    def __init__(self, tris, normals, source):
+        self.tri, self.normal, self.source = tris.copy(), normals.copy(), source.copy()
+        self.count = len(tris)
+
+    def add(self, tris, normal, source) -> np.ndarray:
+        if self.count + len(tris) > len(self.tri):
+            cap = max(2 * len(self.tri), self.count + len(tris))
+            for name in ("tri", "normal", "source"):
+                old = getattr(self, name)
+                grown = np.empty((cap,) + old.shape[1:], old.dtype)
+                grown[:self.count] = old[:self.count]
+                setattr(self, name, grown)
+        new = np.arange(self.count, self.count + len(tris))
+        self.tri[new], self.normal[new], self.source[new] = tris, normal, source
+        self.count += len(tris)
+        return new
 
 
 def build_triangle_bsp(triangles, *, candidates: int = 8, seed: int = 0, w_split: float = 3.0,
@@ -169,12 +200,10 @@ def build_triangle_bsp(triangles, *, candidates: int = 8, seed: int = 0, w_split
     length = np.linalg.norm(normals, axis=1)
     good = length > eps * eps
     rng = np.random.default_rng(seed)
-    frags = [t for t in tris[good]]
-    source = list(np.flatnonzero(good))
-    frag_n = [n for n in normals[good] / length[good, None]]
+    frags = _Fragments(tris[good], normals[good] / length[good, None], np.flatnonzero(good))
     node_n, node_d, front, back, node_frags = [], [], [], [], []
     splits = 0
-    stack = [(np.arange(len(frags)), -1, "")] if frags else []
+    stack = [(np.arange(frags.count), -1, "")] if frags.count else []
     while stack:
         items, parent, side = stack.pop()
         if len(items) == 0:
@@ -183,32 +212,32 @@ def build_triangle_bsp(triangles, *, candidates: int = 8, seed: int = 0, w_split
         if parent >= 0:
             (front if side == "front" else back)[parent] = k
         cand = items if len(items) <= candidates else rng.choice(items, candidates, replace=False)
-        verts = np.array([frags[i] for i in items])                       # (n, 3, 3)
-        cn = np.array([frag_n[i] for i in cand])                           # (c, 3)
-        cd = np.einsum("cj,cj->c", cn, np.array([frags[i][0] for i in cand]))
+        verts = frags.tri[items]                                           # (n, 3, 3)
+        cn = frags.normal[cand]                                            # (c, 3)
+        cd = np.einsum("cj,cj->c", cn, frags.tri[cand, 0])
         dist = np.einsum("nvj,cj->cnv", verts, cn) - cd[:, None, None]     # (c, n, 3)
-        is_front = np.all(dist >= -eps, 2) & np.any(dist > eps, 2)
-        is_back = np.all(dist <= eps, 2) & np.any(dist < -eps, 2)
-        is_on = np.all(np.abs(dist) <= eps, 2)
+        lo, hi = dist.min(axis=2), dist.max(axis=2)
+        is_front = (lo >= -eps) & (hi > eps)
+        is_back = (hi <= eps) & (lo < -eps)
+        is_on = (lo >= -eps) & (hi <= eps)
         n_split = (~(is_front | is_back | is_on)).sum(1)
         score = -(w_split * n_split + w_balance * np.abs(is_front.sum(1) - is_back.sum(1)))
         best = int(np.argmax(score))
         node_n.append(cn[best]), node_d.append(cd[best]), front.append(-1), back.append(-1)
         node_frags.append(items[is_on[best]])
-        front_items, back_items = list(items[is_front[best]]), list(items[is_back[best]])
-        for pos in np.flatnonzero(~(is_front[best] | is_back[best] | is_on[best])):
-            i = items[pos]
-            splits += 1
-            pieces_f, pieces_b = split_triangle(frags[i], dist[best, pos], eps)
-            for pieces, out in ((pieces_f, front_items), (pieces_b, back_items)):
-                for piece in pieces:
-                    pn = np.cross(piece[1] - piece[0], piece[2] - piece[0])
-                    if np.linalg.norm(pn) <= eps * eps:
-                        continue                                         # sliver: invisible
-                    out.append(len(frags))
-                    frags.append(piece), source.append(source[i]), frag_n.append(frag_n[i])
-        stack.append((np.array(back_items, int), k, "back"))
-        stack.append((np.array(front_items, int), k, "front"))
+        straddle = np.flatnonzero(~(is_front[best] | is_back[best] | is_on[best]))
+        sides = {"front": [items[is_front[best]]], "back": [items[is_back[best]]]}
+        if len(straddle):
+            splits += len(straddle)
+            parents = items[straddle]
+            front_p, front_o, back_p, back_o = split_triangles(frags.tri[parents], dist[best, straddle], eps)
+            for name, pieces, owner in (("front", front_p, front_o), ("back", back_p, back_o)):
+                area2 = np.linalg.norm(np.cross(pieces[:, 1] - pieces[:, 0], pieces[:, 2] - pieces[:, 0]), axis=1)
+                keep = area2 > eps * eps                               # drop invisible slivers
+                src = parents[owner[keep]]
+                sides[name].append(frags.add(pieces[keep], frags.normal[src], frags.source[src]))
+        stack.append((np.concatenate(sides["back"]), k, "back"))
+        stack.append((np.concatenate(sides["front"]), k, "front"))
     # Keep only the fragments stored at nodes (split triangles were replaced by their pieces).
     stored = np.concatenate(node_frags).astype(int) if node_frags else np.zeros(0, int)
     counts = [len(f) for f in node_frags]
@@ -217,6 +246,6 @@ def build_triangle_bsp(triangles, *, candidates: int = 8, seed: int = 0, w_split
         front=np.array(front, int), back=np.array(back, int),
         node_start=np.concatenate([[0], np.cumsum(counts)]).astype(int),
         node_fragments=np.arange(len(stored)),
-        fragments=np.array([frags[i] for i in stored]).reshape(-1, 3, 3),
-        source=np.array(source, int)[stored] if len(stored) else np.zeros(0, int),
+        fragments=frags.tri[stored].reshape(-1, 3, 3),
+        source=frags.source[stored].astype(int),
         triangles=tris, splits=splits, dropped=np.flatnonzero(~good))

@@ -4,7 +4,7 @@ import pytest
 
 from impl.geometry import intersect_rays_aabbs, intersect_rays_triangles
 from impl.scene.model import Camera
-from impl.visibility.bsp import build_triangle_bsp, split_triangle
+from impl.visibility.bsp import build_triangle_bsp, split_triangles
 from impl.visibility.frustum import boxes_visible, frustum_corners
 from impl.visibility.grid import Grid
 from impl.visibility.object_bsp import ObjectBSP, candidate_normals, critical_values
@@ -196,16 +196,22 @@ def random_triangles(n, seed):
     return rng.uniform(-6, 6, (n, 1, 3)) + rng.normal(0, 1.2, (n, 3, 3))
 
 
-def test_split_triangle_keeps_area_and_sides():
-    tri = np.array([[0, 0, 0], [2, 0, 0], [0, 2, 0]], float)
-    dist = tri[:, 0] - 1.0                                   # the plane x = 1
-    front, back = split_triangle(tri, dist, 1e-12)
-    area = lambda t: np.linalg.norm(np.cross(t[1] - t[0], t[2] - t[0])) / 2
-    assert sum(map(area, front)) + sum(map(area, back)) == pytest.approx(2.0)
-    assert all(np.all(t[:, 0] >= 1 - 1e-12) for t in front) and all(np.all(t[:, 0] <= 1 + 1e-12) for t in back)
-    n0 = np.cross(tri[1] - tri[0], tri[2] - tri[0])
-    for t in front + back:                                   # winding kept
-        assert np.cross(t[1] - t[0], t[2] - t[0]) @ n0 > 0
+def test_split_triangles_keeps_area_sides_and_winding():
+    tris = np.array([[[0, 0, 0], [2, 0, 0], [0, 2, 0]],          # one vertex alone: 1 + 2 pieces
+                     [[1, 0, 0], [3, 1, 0], [-1, 2, 0]],         # a vertex on the plane: 1 + 1
+                     [[0, 0, 0], [0, 1, 0], [-2, 0, 0]]], float)  # (not straddling: kept whole)
+    dist = tris[..., 0] - 1.0                                    # the plane x = 1
+    front, front_of, back, back_of = split_triangles(tris[:2], dist[:2], 1e-12)
+    area = lambda t: np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1) / 2
+    assert sorted(front_of.tolist()) == [0, 1] and sorted(back_of.tolist()) == [0, 0, 1]
+    for k in (0, 1):
+        total = area(front[front_of == k]).sum() + area(back[back_of == k]).sum()
+        assert total == pytest.approx(area(tris[k:k + 1])[0])
+    assert np.all(front[..., 0] >= 1 - 1e-12) and np.all(back[..., 0] <= 1 + 1e-12)
+    for pieces, owner in ((front, front_of), (back, back_of)):
+        n0 = np.cross(tris[owner, 1] - tris[owner, 0], tris[owner, 2] - tris[owner, 0])
+        n = np.cross(pieces[:, 1] - pieces[:, 0], pieces[:, 2] - pieces[:, 0])
+        assert np.all(np.einsum("ij,ij->i", n, n0) > 0)          # winding kept
 
 
 def test_every_fragment_lies_in_the_half_spaces_of_its_path():
