@@ -4,13 +4,17 @@
 ``book.exr`` (RGB), for ``[pbr]`` scenes ``pbr.exr`` (mean) and ``pbr_variance.exr`` (per-pixel
 variance of ONE sample: the standard error of the mean is ``sqrt(var / spp)``), ``preview.png``
 and ``meta.json``. A golden is *stale* when ``meta.json``'s ``scene_sha256`` differs from the
-loaded scene's ``sha256`` (or a pass the scene needs is absent).
+loaded scene's ``sha256``, when ``scene_content_sha256`` differs from a hash of the loaded
+arrays (the fixture is unchanged but ``impl.scene``/``impl.mesh`` now tessellate it
+differently), or when a pass the scene needs is absent.
 
 Relative ``root`` folders are resolved against the repository root (the folder holding the
 ``reference`` package), so the harness finds the goldens whatever its working directory.
 """
 from __future__ import annotations
 
+import dataclasses
+import hashlib
 import json
 import os
 import shutil
@@ -103,6 +107,36 @@ def read_golden(name: str, root: str | Path = "golden") -> Golden:
     return golden
 
 
+def _feed(h, x) -> None:
+    if dataclasses.is_dataclass(x) and not isinstance(x, type):
+        for f in dataclasses.fields(x):
+            if f.name not in ("path", "sha256"):       # where the checkout lives is not content
+                h.update(f.name.encode())
+                _feed(h, getattr(x, f.name))
+    elif isinstance(x, np.ndarray):
+        h.update(f"{x.dtype.str}{x.shape}".encode())
+        h.update(np.ascontiguousarray(x).tobytes())
+    elif isinstance(x, (list, tuple)):
+        h.update(f"[{len(x)}".encode())
+        for item in x:
+            _feed(h, item)
+    elif isinstance(x, dict):
+        h.update(f"{{{len(x)}".encode())
+        for key in sorted(x, key=str):
+            h.update(str(key).encode())
+            _feed(h, x[key])
+    elif not isinstance(x, Path):
+        h.update(repr(x).encode())
+
+
+def scene_content_sha256(scene) -> str:
+    """sha256 of everything a renderer reads from the loaded scene (arrays, numbers, strings;
+    file paths excluded), so that a change of tessellation code makes a golden stale."""
+    h = hashlib.sha256()
+    _feed(h, scene)
+    return h.hexdigest()
+
+
 def required_files(scene) -> list[str]:
     files = ["meta.json", "gbuffer.exr", "book.exr"]
     if scene.pbr is not None:
@@ -121,6 +155,8 @@ def golden_status(scene, root: str | Path = "golden") -> str:
     except json.JSONDecodeError:
         return "stale"
     if meta.get("scene_sha256") != scene.sha256:
+        return "stale"
+    if meta.get("scene_content_sha256") != scene_content_sha256(scene):
         return "stale"
     if not all((folder / f).is_file() for f in required_files(scene)):
         return "stale"

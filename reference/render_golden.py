@@ -61,6 +61,7 @@ def meta_for(scene, rendered: Rendered, command: str) -> dict:
         "scene": scene.name,
         "scene_path": str(scene.path),
         "scene_sha256": scene.sha256,
+        "scene_content_sha256": goldens.scene_content_sha256(scene),
         "mitsuba_version": mi.__version__,
         "drjit_version": drjit.__version__,
         "variant": chosen_variant(),
@@ -107,7 +108,7 @@ def compare(golden: goldens.Golden, rendered: Rendered) -> dict[str, float]:
         a, b = old.astype(np.float64), new.astype(np.float64)
         same_inf = np.isinf(a) & np.isinf(b)
         d = np.where(same_inf, 0.0, np.abs(a - b))
-        diffs[f"gbuffer.{key}"] = float(np.nan_to_num(d, nan=np.inf).max()) if d.size else 0.0
+        diffs[f"gbuffer.{key}"] = float(np.where(np.isnan(d), np.inf, d).max()) if d.size else 0.0
     for key in ("book", "pbr", "pbr_variance"):
         new, old = getattr(rendered, key), getattr(golden, key)
         if new is None and old is None:

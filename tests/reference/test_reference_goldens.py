@@ -1,5 +1,6 @@
 """Golden files: contract F layout and meta.json, staleness, atomic writes, the CLI (--check),
 and the scalar_rgb fallback (in a subprocess: the variant is chosen once per process)."""
+import dataclasses
 import json
 import os
 import subprocess
@@ -52,6 +53,11 @@ def test_golden_round_trip_meta_and_status(tmp_path):
     assert (tmp_path / "tiny" / "preview.png").stat().st_size > 100
     assert goldens.golden_status(sc, tmp_path) == "ok"
     assert goldens.golden_status(small_scene(salt="edited"), tmp_path) == "stale"
+    # same fixture hash, different tessellation (impl.mesh changed): stale too
+    retessellated = dataclasses.replace(sc, objects=(dataclasses.replace(
+        sc.objects[0], positions=sc.objects[0].positions * 1.001),) + sc.objects[1:])
+    assert retessellated.sha256 == sc.sha256
+    assert goldens.golden_status(retessellated, tmp_path) == "stale"
     assert goldens.golden_status(small_scene("other"), tmp_path) == "missing"
     missing = goldens.read_golden("other", tmp_path)
     assert not missing.exists and missing.gbuffer is None and missing.book is None
