@@ -4,6 +4,7 @@ property its comment states (checked by projecting with contract D's camera, in 
 from __future__ import annotations
 
 import copy
+import functools
 import tomllib
 from pathlib import Path
 
@@ -18,8 +19,14 @@ SCENES = Path(__file__).resolve().parents[1] / "scenes"
 OWN = [p for p in list_fixtures(SCENES) if not p.name.startswith("ch16_")]
 
 
+@functools.cache
+def cached(path):
+    """Scenes are immutable (frozen dataclasses, read-only arrays): load each once."""
+    return load_scene(path)
+
+
 def scene(name):
-    return load_scene(SCENES / f"{name}.toml")
+    return cached(SCENES / f"{name}.toml")
 
 
 def raw(name):
@@ -75,14 +82,14 @@ def visible_samples(sc, o, n=6):
 
 @pytest.mark.parametrize("path", OWN, ids=[p.stem for p in OWN])
 def test_every_object_is_in_view(path):
-    sc = load_scene(path)
+    sc = cached(path)
     hidden = [o.name for o in sc.objects if visible_samples(sc, o) == 0]
     assert not hidden, f"{path.name}: objects outside the view: {hidden[:5]}"
 
 
 @pytest.mark.parametrize("path", OWN, ids=[p.stem for p in OWN])
 def test_fixture_is_described_and_small(path):
-    sc = load_scene(path)
+    sc = cached(path)
     assert len(sc.description) > 20 and path.read_text().startswith("#")
     assert (sc.image.width, sc.image.height) == (256, 192)
 
@@ -353,7 +360,7 @@ def test_required_variants_exist():
 
 
 def test_pbr_scenes_are_shadow_free_lambert():
-    pbr = [s for s in map(load_scene, OWN) if s.pbr is not None]
+    pbr = [s for s in map(cached, OWN) if s.pbr is not None]
     assert len(pbr) >= 4
     kinds = set()
     for sc in pbr:
