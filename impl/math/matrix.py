@@ -195,10 +195,11 @@ def gram_schmidt(m):
     return out
 
 
-def orthogonalize(m, iterations=10, k=0.25):
+def orthogonalize(m, iterations=10, k=0.25, final_gram_schmidt=True):
     """The book's unbiased iterative orthogonalization (9.3.3): every row moves by the fraction
     k of its projections on the other rows (all from the previous rows), ``iterations`` times,
-    then a final Gram-Schmidt pass makes the rows exactly orthonormal."""
+    then (``final_gram_schmidt``) a Gram-Schmidt pass makes the rows exactly orthonormal.
+    Without the final pass the result does not depend on the order of the rows."""
     m = _square(m)
     n = m.shape[-1]
     r = m.copy()
@@ -208,4 +209,4 @@ def orthogonalize(m, iterations=10, k=0.25):
         coef = k * dots / nsq[..., None, :]             # k (r_i . r_j) / (r_j . r_j)
         coef = coef * (1 - np.eye(n, dtype=m.dtype))
         r = r - coef @ r
-    return gram_schmidt(r)
+    return gram_schmidt(r) if final_gram_schmidt else r

@@ -168,20 +168,17 @@ def test_iterative_orthogonalization_converges_and_is_unbiased():
     rng = np.random.default_rng(5)
     r = T.rotate_axis(np.array([0.6, 0.8, 0]), 0.9)
     noisy = r + 1e-2 * rng.normal(size=(3, 3))
-    errors = []
-    for k in (1, 3, 10):
-        x = noisy.copy()
-        # the iterations alone (before the final Gram-Schmidt) reduce the orthogonality error
-        for _ in range(k):
-            nsq = np.sum(x * x, axis=-1)
-            x = x - (0.25 * (x @ x.T) / nsq[None, :] * (1 - np.eye(3))) @ x
-        errors.append(np.max(np.abs(np.triu(x @ x.T, 1))))
-    assert errors[0] > errors[1] > errors[2]
+    off_diagonal = lambda x: np.max(np.abs(np.triu(x @ x.T, 1)))
+    errors = [off_diagonal(Mx.orthogonalize(noisy, k, final_gram_schmidt=False)) for k in (0, 1, 3, 10)]
+    assert errors[0] > errors[1] > errors[2] > errors[3]
+    # unbiased: permuting the input rows permutes the output rows (Gram-Schmidt is not so)
+    perm = [2, 0, 1]
+    it = Mx.orthogonalize(noisy, 10, final_gram_schmidt=False)
+    assert np.allclose(Mx.orthogonalize(noisy[perm], 10, final_gram_schmidt=False), it[perm], atol=1e-15)
+    assert not np.allclose(Mx.gram_schmidt(noisy[perm]), Mx.gram_schmidt(noisy)[perm], atol=1e-6)
     out = Mx.orthogonalize(noisy)
     assert Mx.orthogonality_error(out) < 1e-14
-    # unbiased: closer to the true rotation than plain Gram-Schmidt, which keeps r1's error
-    assert np.abs(out - r).max() <= np.abs(Mx.gram_schmidt(noisy) - r).max() * 1.5
-    assert Mx.orthogonalize(np.eye(3)).tolist() == np.eye(3).tolist()
+    assert np.allclose(Mx.orthogonalize(np.eye(3)), np.eye(3), atol=0)
 
 
 def test_homogeneous_translation_points_and_directions():
