@@ -198,9 +198,12 @@ def to_axis_angle(q):
 
 
 def angle_between(a, b):
-    """The rotation angle (radians, [0, pi]) of the shortest displacement between orientations."""
-    d = np.abs(dot(a, b))
-    return 2 * np.arccos(np.minimum(d, 1))
+    """The rotation angle (radians, [0, pi]) of the shortest displacement between the unit
+    orientations a and b: twice the 4D angle, 4 atan2(|a - b'|, |a + b'|) with b' = +-b on a's
+    side (accurate for nearly equal inputs, unlike 2 acos |a . b|)."""
+    a, b = _pair(a, b)
+    b = np.where((dot(a, b) < 0)[..., None], -b, b)
+    return 4 * np.arctan2(_vector.magnitude(a - b), _vector.magnitude(a + b))
 
 
 def to_matrix(q):

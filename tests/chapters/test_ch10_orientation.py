@@ -284,6 +284,14 @@ def test_power_example_erratum_q8():
     assert Q.angle_between(r, Q.identity()) == pytest.approx(D(120))
 
 
+def test_angle_between_small_and_opposite():
+    q = Q.from_axis_angle([0.0, 0.6, 0.8], 0.4)
+    step = Q.from_axis_angle([1.0, 0.0, 0.0], 1e-9)
+    assert Q.angle_between(q, Q.book_product(q, step)) == pytest.approx(1e-9, rel=1e-6)
+    assert Q.angle_between(q, -Q.book_product(q, step)) == pytest.approx(1e-9, rel=1e-6)
+    assert 2 * math.acos(min(abs(Q.dot(q, Q.book_product(q, step))), 1.0)) == 0    # acos loses it
+
+
 # ---- 10.6.3-10.6.6 conversions ------------------------------------------------------------------
 def test_euler_to_quaternion_matches_axis_products():
     h, p, b = 0.7, -0.4, 1.9
