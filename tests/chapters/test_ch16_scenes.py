@@ -261,8 +261,8 @@ def test_pvs_contains_what_is_seen_from_its_viewpoints():
 @pytest.mark.parametrize("name", FIXTURES)
 def test_empty_scenes_do_not_crash(name):
     sc = dataclasses.replace(scene(name), objects=())
-    if sc.visibility["method"] == "portals":
-        sc = dataclasses.replace(sc, visibility={"method": "portals"})
+    if sc.visibility["method"] in ("portals", "pvs"):      # their rooms went with the objects
+        sc = dataclasses.replace(sc, visibility={"method": sc.visibility["method"]})
     sel = select_objects(sc)
     assert sel.indices.size == 0 and sel.stats["objects_selected"] == 0
 
@@ -288,6 +288,8 @@ def test_bad_visibility_tables_raise_clear_errors():
         select_objects(sc, method="octtree")
     with pytest.raises(ValueError, match="Did you mean 'max_depth'"):
         select_objects(sc, method="quadtree", max_dpth=3)
+    with pytest.raises(ValueError, match="expected a viewpoint room among"):
+        select_objects(scene("ch16_apartment_pvs"), viewpoints={"garage": [[0, 1, 0]]})
     with pytest.raises(ValueError, match="expected a room among"):
         select_objects(scene("ch16_apartment_portals"),
                        portals=[{"rooms": ["bedroom1", "garage"], "vertices": [[0, 0, 0]] * 3}])
