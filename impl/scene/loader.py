@@ -97,9 +97,13 @@ def fixture_hash(data: bytes, ctx: Context) -> str:
 
 def check_pbr(ck: Checker, scene: Scene) -> None:
     """A [pbr] scene must be something Mitsuba's stock integrators render as the book's Lambert
-    model: no specular, fog, linear or missing distance attenuation, transparency, alpha test,
-    and no shadows (one convex object, since Mitsuba always traces shadows)."""
+    model: no clamping, specular, fog, linear or missing distance attenuation, transparency,
+    alpha test, and no shadows (one convex object, since Mitsuba always traces shadows)."""
     why = "Mitsuba's stock integrators cannot represent it"
+    if scene.lighting.clamp:
+        ck.fail("lighting.clamp", "clamp = false in a [pbr] scene", True,
+                "Add [lighting] clamp = false: Mitsuba does not clamp, so a clamped image differs "
+                "wherever a colour exceeds 1.")
     if scene.fog is not None:
         ck.fail("fog", "no [fog] in a [pbr] scene", "a [fog] table",
                 f"Remove [fog] or [pbr]: {why} (no fog).", described=True)

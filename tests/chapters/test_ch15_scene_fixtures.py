@@ -365,6 +365,7 @@ def test_pbr_scenes_are_shadow_free_lambert():
     kinds = set()
     for sc in pbr:
         assert len(sc.objects) == 1 and np.all(sc.objects[0].material.specular == 0)
+        assert not sc.lighting.clamp
         kinds |= {light.type for light in sc.lights} | ({"ambient"} if sc.ambient.any() else set())
     assert kinds >= {"directional", "point", "spot", "ambient"}
     assert any(sc.objects[0].material.texture is not None for sc in pbr)

@@ -19,6 +19,7 @@ BASE = {
 }
 TRI = BASE["objects"]
 DIRECTIONAL = '[[lights]]\ntype = "directional"\ndirection = [0, 0, 1]\n'
+PBR = "[pbr]\n[lighting]\nclamp = false\n"
 POINT_SQ = '[[lights]]\ntype = "point"\nposition = [0, 2, -2]\nattenuation = { model = "inverse_square" }\n'
 
 
@@ -192,25 +193,26 @@ CASES = [
     ("unknown_builtin", dict(objects=TRI + 'material = { texture = "builtin:quadrant" }\n'),
      "objects[0].material.texture", 'Did you mean "builtin:quadrants"'),
     ("compare_not_table", dict(scene="compare = 3\n[scene]\nchapter = 15\n"), "compare", "[compare]"),
+    ("pbr_clamped", dict(extra="[pbr]\n"), "lighting.clamp", "Mitsuba does not clamp"),
     ("pbr_max_depth_one", dict(extra="[pbr]\nmax_depth = 1\n"), "pbr.max_depth", "max_depth >= 2"),
     ("pbr_spp_zero", dict(extra="[pbr]\nspp = 0\n"), "pbr.spp", "[1, 65536]"),
-    ("pbr_specular", dict(objects=TRI + "material = { specular = [0.5, 0.5, 0.5] }\n", extra="[pbr]\n"),
+    ("pbr_specular", dict(objects=TRI + "material = { specular = [0.5, 0.5, 0.5] }\n", extra=PBR),
      "objects[0].material.specular", "Mitsuba's stock integrators cannot represent it"),
-    ("pbr_fog", dict(extra="[pbr]\n[fog]\ncolor = [1, 1, 1]\nd_min = 1\nd_max = 5\n"), "fog",
+    ("pbr_fog", dict(extra=PBR + "[fog]\ncolor = [1, 1, 1]\nd_min = 1\nd_max = 5\n"), "fog",
      "Mitsuba's stock integrators cannot represent it"),
     ("pbr_linear_attenuation", dict(lights='[[lights]]\ntype = "point"\nposition = [0, 1, -1]\n'
-                                    'attenuation = { model = "linear", d_min = 1, d_max = 5 }\n', extra="[pbr]\n"),
+                                    'attenuation = { model = "linear", d_min = 1, d_max = 5 }\n', extra=PBR),
      "lights[0].attenuation.model", "always fall off as 1/d^2"),
     ("pbr_point_without_attenuation", dict(lights='[[lights]]\ntype = "point"\nposition = [0, 1, -1]\n',
-                                           extra="[pbr]\n"), "lights[0].attenuation.model", "1/d^2"),
-    ("pbr_opacity", dict(objects=TRI + "material = { opacity = 0.5 }\n", extra="[pbr]\n"),
+                                           extra=PBR), "lights[0].attenuation.model", "1/d^2"),
+    ("pbr_opacity", dict(objects=TRI + "material = { opacity = 0.5 }\n", extra=PBR),
      "objects[0].material.opacity", "Mitsuba's stock integrators cannot represent it"),
-    ("pbr_alpha_cutoff", dict(objects=TRI + "material = { alpha_cutoff = 0.5 }\n", extra="[pbr]\n"),
+    ("pbr_alpha_cutoff", dict(objects=TRI + "material = { alpha_cutoff = 0.5 }\n", extra=PBR),
      "objects[0].material.alpha_cutoff", "Mitsuba's stock integrators cannot represent it"),
-    ("pbr_two_objects", dict(objects=TRI + TRI, lights=POINT_SQ, extra="[pbr]\n"), "objects",
+    ("pbr_two_objects", dict(objects=TRI + TRI, lights=POINT_SQ, extra=PBR), "objects",
      "keep one convex object"),
     ("pbr_concave", dict(objects='[[objects]]\nmesh = "torus"\n'
-                         "params = { major_segments = 8, minor_segments = 4 }\n", extra="[pbr]\n"),
+                         "params = { major_segments = 8, minor_segments = 4 }\n", extra=PBR),
      "objects[0].mesh", "a concave mesh shadows itself"),
 ]
 
