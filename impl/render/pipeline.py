@@ -82,10 +82,9 @@ def pack_frame_geometry(scene, order, view_clip) -> Frame:
     for o, k in enumerate(order):
         obj = scene.objects[k]
         idx = _check_indices(obj)
-        pos, nrm, mirrored = model_to_world(obj)
+        pos, nrm, clip, mirrored = model_to_world(obj, view_clip)
         if mirrored:
             idx = idx[:, [0, 2, 1]]
-        clip = pos @ view_clip[:3] + view_clip[3]
         uv = np.zeros((len(pos), 2)) if obj.uvs is None else np.asarray(obj.uvs, np.float64)
         if nrm is None:  # detach: every corner its own vertex with the face normal (contract D)
             flat = idx.reshape(-1)
