@@ -6,22 +6,26 @@ Emitters are scaled by pi so that Mitsuba's ``rho/pi·E·cos`` means the book's
 ``cutoff_angle = falloff``, ``beam_width = hotspot`` (linear in angle, as contract D); the
 ambient term ``g_amb (*) m_diff`` is a ``constant`` emitter of radiance ``g_amb`` (a Lambert
 surface under uniform radiance L reflects rho·L where the hemisphere is unoccluded, i.e. on
-convex objects). Box filter, ``independent`` sampler.
+convex objects).
 
-Variance: the moment integrator reports XYZ, not RGB moments, so the pass renders K
-independent images with seeds 0..K-1 (spp/K samples each); the mean is their average and the
-per-pixel variance of ONE sample is ``(spp/K)·var_k`` (unbiased over the K images). Mitsuba
-leaves pixels without a hit at 0; the film's alpha (coverage of each pixel's samples) adds the
-book's background colour: ``rgb + (1 - alpha)·background`` per image, before the statistics.
+Sampling: the integrator's ``sample()`` is called on camera rays through the fixture's NxN
+ordered sub-pixel grid -- the very positions the book pass and impl use -- with
+``s = max(2, ceil(spp / N^2))`` independent-sampler samples per position (box filter: the
+pixel is the mean over its grid). Sampling the pixel area instead would make sharp texture
+and silhouette edges differ from impl's point samples by far more than the noise. The
+variance image is the per-sample variance of the light-transport estimate: the unbiased
+variance of the s samples at each position, averaged over the pixel's N^2 positions, so the
+standard error of the pixel is ``sqrt(variance / spp)`` with ``spp = N^2·s``. Delta lights
+on convex Lambert objects give variance 0. A sample whose ray misses everything is the
+book's background colour (Mitsuba's integrators return 0 there).
 """
 from __future__ import annotations
 
 import numpy as np
 
+from ..raycast import film_positions
 from ..scene_builder import build_scene
-from ..variant import mitsuba
-
-VARIANCE_IMAGES = 16
+from ..variant import is_jit, mitsuba
 
 
 def _rgb(value) -> dict:
@@ -76,7 +80,34 @@ def integrator_dict(pbr) -> dict:
     return d
 
 
-def render_pbr(scene, images: int = VARIANCE_IMAGES):
+RAYS_PER_LAUNCH = 1 << 21
+
+
+def _samples(built, integrator, film: np.ndarray, seed: int, background: np.ndarray) -> np.ndarray:
+    """One light-transport sample per film position (rows), background where nothing is hit."""
+    mi = mitsuba()
+    sensor = built.mi_scene.sensors()[0]
+    sampler = mi.load_dict({"type": "independent"})
+    if is_jit():
+        import drjit as dr
+        sampler.seed(seed, len(film))
+        pos = mi.Point2f(mi.Float(film[:, 0].astype(np.float32)), mi.Float(film[:, 1].astype(np.float32)))
+        ray, _ = sensor.sample_ray(0.0, sampler.next_1d(), pos, mi.Point2f(0.5))
+        value, valid, _ = integrator.sample(built.mi_scene, sampler, ray, None, True)
+        dr.eval(value, valid)
+        value, valid = np.array(value, np.float64).T, np.array(valid, bool)
+    else:
+        sampler.seed(seed, 1)
+        value, valid = np.zeros((len(film), 3)), np.zeros(len(film), bool)
+        for k, (u, v) in enumerate(film):
+            ray, _ = sensor.sample_ray(0.0, sampler.next_1d(), mi.Point2f(float(u), float(v)), mi.Point2f(0.5))
+            c, ok, _ = integrator.sample(built.mi_scene, sampler, ray, None, True)
+            value[k], valid[k] = list(c), bool(ok)
+            sampler.advance()
+    return np.where(valid[:, None], value, background)
+
+
+def render_pbr(scene):
     """(mean (H, W, 3), variance of one sample (H, W, 3), settings for meta.json)."""
     if scene.pbr is None:
         raise ValueError(f"scene {scene.name!r}: the pbr pass needs a [pbr] table")
@@ -85,22 +116,28 @@ def render_pbr(scene, images: int = VARIANCE_IMAGES):
         raise ValueError(f"scene {scene.name!r}: [pbr] cannot be rendered by Mitsuba's stock integrators: "
                          + "; ".join(why) + ". Remove the [pbr] table or those features.")
     mi = mitsuba()
-    spp = int(scene.pbr.spp)
-    images = max(2, min(images, spp))
-    per_image = -(-spp // images)           # ceil: total spp >= the fixture's
-    built = build_scene(scene, emitters=emitters(scene), pbr=True,
-                        sampler={"type": "independent", "sample_count": per_image})
+    w, h, n = scene.image.width, scene.image.height, scene.image.ssaa
+    per_position = max(2, -(-int(scene.pbr.spp) // (n * n)))
+    built = build_scene(scene, emitters=emitters(scene), pbr=True)
     integrator = mi.load_dict(integrator_dict(scene.pbr))
+    film = film_positions(w, h, n, built.camera.pixel_aspect).reshape(-1, 2)
     bg = np.asarray(scene.image.background, np.float64)
-    stack = []
-    for seed in range(images):
-        img = np.array(mi.render(built.mi_scene, integrator=integrator, spp=per_image, seed=seed), np.float64)
-        stack.append(img[..., :3] + (1.0 - img[..., 3:4]) * bg)
-    stack = np.stack(stack)
-    mean = stack.mean(axis=0)
-    variance = per_image * stack.var(axis=0, ddof=1)
-    settings = {"integrator": integrator_dict(scene.pbr), "sampler": "independent", "spp": per_image * images,
-                "images": images, "spp_per_image": per_image, "seeds": list(range(images)),
-                "variance": "per-sample variance = spp_per_image * unbiased variance of the K image means",
-                "emitter_scale": "pi", "background": "rgb + (1 - alpha) * background"}
+    chunk = max(1, min(per_position, RAYS_PER_LAUNCH // len(film)))
+    total, total_sq, done, seed = np.zeros((len(film), 3)), np.zeros((len(film), 3)), 0, 0
+    while done < per_position:
+        c = min(chunk, per_position - done)
+        y = _samples(built, integrator, np.tile(film, (c, 1)), seed, bg).reshape(c, len(film), 3)
+        total += y.sum(axis=0)
+        total_sq += (y * y).sum(axis=0)
+        done, seed = done + c, seed + 1
+    mean_pos = total / per_position
+    var_pos = np.maximum(total_sq - per_position * mean_pos ** 2, 0.0) / (per_position - 1)
+    mean = mean_pos.reshape(h, w, n * n, 3).mean(axis=2)
+    variance = var_pos.reshape(h, w, n * n, 3).mean(axis=2)
+    settings = {"integrator": integrator_dict(scene.pbr), "sampler": "independent",
+                "positions": f"ordered {n}x{n} grid per pixel (as the book pass)",
+                "samples_per_position": per_position, "spp": per_position * n * n,
+                "seeds": list(range(seed)), "emitter_scale": "pi",
+                "variance": "unbiased per-sample variance at each grid position, averaged over the pixel",
+                "background": "samples that hit nothing take the background colour"}
     return mean.astype(np.float32), variance.astype(np.float32), settings

@@ -25,19 +25,18 @@ def test_lambert_wall_under_a_directional_light_matches_the_closed_form():
 
 
 def test_point_light_falls_off_as_inverse_square_with_the_pi_factor():
-    """A wall 5 units away lit by a point light at the eye: kd·I·cos/d^2 = kd·I·cos^3/25 at each
-    pixel centre. On the central 8x6 pixels a pixel's area average is 0.06 % below its centre
-    value (cos^3 is concave there) and the noise of 1024 random positions per pixel < 0.03 %,
-    so 1e-3 relative holds while a missing pi (or d instead of d^2) fails by far."""
+    """A wall 5 units away lit by a point light at the eye: kd·I·cos/d^2 = kd·I·cos^3/25 at
+    every pixel centre (the pass samples the fixture's grid positions; float32: 1e-5 relative),
+    with zero variance (a delta light on a plane)."""
     light = rs.point((0, 0, 0), color=(2.0, 2.0, 2.0))
-    mean, _, _ = render_pbr(wall_scene([light], spp=1024))
+    mean, var, _ = render_pbr(wall_scene([light], spp=4))
     zoom = 1 / np.tan(np.radians(30))
     jj, ii = np.meshgrid(np.arange(18), np.arange(24), indexing="ij")
     x = (2 * (ii + 0.5) / 24 - 1) / zoom
     y = (1 - 2 * (jj + 0.5) / 18) / (zoom * 24 / 18)
     cos3 = (1 / np.sqrt(1 + x * x + y * y)) ** 3
-    expected = np.array(KD) * 2.0 * cos3[..., None] / 25.0
-    np.testing.assert_allclose(mean[6:12, 8:16], expected[6:12, 8:16], rtol=1e-3)
+    np.testing.assert_allclose(mean, np.array(KD) * 2.0 * cos3[..., None] / 25.0, rtol=1e-5)
+    assert var.max() < 1e-12
 
 
 def test_constant_ambient_gives_g_amb_times_m_diff_within_the_standard_error():
@@ -46,9 +45,10 @@ def test_constant_ambient_gives_g_amb_times_m_diff_within_the_standard_error():
     se = np.sqrt(var.mean(axis=(0, 1)) / settings["spp"] / mean[..., 0].size)
     np.testing.assert_allclose(mean.mean(axis=(0, 1)), amb * KD, atol=float(6 * se.max() + 1e-6))
     assert var.mean() > 0      # noisy per sample (hemisphere sampling), so the variance is not 0
+    assert settings["spp"] == 256 and settings["samples_per_position"] == 256
 
 
-def test_background_fills_uncovered_samples_by_their_fraction():
+def test_samples_that_hit_nothing_take_the_background_colour():
     mean, var, _ = render_pbr(wall_scene([rs.directional((0, 0, 1))], background=(0.2, 0.4, 0.6), size=2.0))
     np.testing.assert_allclose(mean[0, 0], [0.2, 0.4, 0.6], atol=1e-6)
     assert var[0, 0].max() < 1e-10
@@ -65,3 +65,22 @@ def test_scenes_the_stock_integrators_cannot_render_are_refused_with_reasons():
     assert "fog" in reasons and "specular" in reasons and "linear" in reasons
     with pytest.raises(ValueError, match="cannot be rendered by Mitsuba"):
         render_pbr(sc)
+
+
+def test_pbr_samples_the_same_grid_positions_as_the_book_pass():
+    """A sharply textured, tilted plane under a point light with 2x2 supersampling: with delta
+    lights the pbr mean equals the book pass sample for sample (float32: 2e-5), edges included."""
+    from reference.passes.book import render_book
+    from reference.scene_builder import build_scene
+    checker = np.indices((8, 8)).sum(axis=0) % 2 * 0.8 + 0.1
+    tex = rs.texture(np.repeat(checker[..., None], 3, axis=-1), "nearest")
+    sc = rs.scene("pbr_checker", [rs.obj("p", rs.plane_xz(3.0), orientation=(20, 0, 0),
+                                         mat=rs.material((1.0, 0.9, 0.7), texture=tex))],
+                  lights=[rs.point((0.5, 2.0, -0.5), (3, 3, 3))], cam=rs.camera((0, 2, -3), (0, 0, 0.3)),
+                  width=40, height=30, ssaa=2, background=(0.1, 0.2, 0.3), pbr=rs.Pbr("direct", 8, 2),
+                  lighting=rs.Lighting(clamp=False))
+    mean, var, settings = render_pbr(sc)
+    book = render_book(sc, build_scene(sc))
+    assert settings["spp"] == 8
+    np.testing.assert_allclose(mean, book, atol=2e-5)
+    assert var.max() < 1e-10
