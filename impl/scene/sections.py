@@ -109,7 +109,7 @@ def parse_fog(ck: Checker, table: dict) -> Fog:
                                              "Add color = [r, g, b], the fog colour g_fog."))
     d_min = ck.number("fog.d_min", ck.require(t, "fog", "d_min", "a number >= 0",
                                               "Add d_min, where the fog starts."), lo=0)
-    d_max = ck.number("fog.d_max", ck.require(t, "fog", "d_max", f"a number > d_min",
+    d_max = ck.number("fog.d_max", ck.require(t, "fog", "d_max", "a number > d_min",
                                               "Add d_max, where the fog is total."))
     if d_max <= d_min:
         ck.fail("fog.d_max", f"a number > d_min = {d_min:g}", t["d_max"], "Make d_max larger than d_min.")
