@@ -89,6 +89,25 @@ def _load_callable(spec: str):
     return getattr(importlib.import_module(module), attr)
 
 
+def stale_reason(scene, golden) -> str:
+    """Why a golden no longer belongs to its scene ("" if it does): the fixture (or a file it
+    references) changed (``scene_sha256``), or the unchanged fixture now loads to different
+    arrays (``scene_content_sha256``, where the golden records it)."""
+    recorded = golden.meta.get("scene_sha256")
+    if recorded != scene.sha256:
+        return (f"the scene's sha256 {scene.sha256[:12]} differs from {golden.path}/meta.json's "
+                f"{str(recorded)[:12]}: the fixture or a mesh/texture it references changed after "
+                f"the golden was rendered")
+    content = getattr(importlib.import_module("reference.goldens"), "scene_content_sha256", None)
+    if content is not None and "scene_content_sha256" in golden.meta:
+        now = content(scene)
+        if now != golden.meta["scene_content_sha256"]:
+            return (f"the fixture is unchanged but loads to different arrays (content sha256 "
+                    f"{now[:12]} vs meta.json's {golden.meta['scene_content_sha256'][:12]}): "
+                    f"impl.scene / impl.mesh tessellate it differently since the golden was rendered")
+    return ""
+
+
 def pbr_sampling(meta: dict) -> tuple[int | None, int | None]:
     """(spp, degrees of freedom of the variance estimate) of a golden's pbr pass: meta.json's
     ``pbr.spp`` (else ``spp``) and ``pbr.images - 1`` when the variance was estimated from
@@ -136,6 +155,7 @@ class Harness:
         self.goldens: dict[str, object] = {}
         self.tests: dict[str, dict] = {}
         self.golden_nodeids: set[str] = set()
+        self.deselected = 0
         self.part_files: list[Path] = []
         self.workers = 0
         self.t_start = time.perf_counter()
@@ -230,14 +250,12 @@ class Harness:
                 comp, self.report_dir, name, pass_name)
             self.timings["report images"] += time.perf_counter() - t
             page = self.report_dir / "scenes" / f"{name}.html#{pass_name}"
-            stale_hash = golden.meta.get("scene_sha256")
-            if stale_hash != scene.sha256:
+            reason = stale_reason(scene, golden)
+            if reason:
                 record["status"] = "stale"
                 verdict = "would pass" if comp.status == "pass" else "would fail: " + "; ".join(comp.failure_lines())
                 record["message"] = (
-                    f"{name} [{pass_name}]: STALE golden: the scene's sha256 {scene.sha256[:12]} differs "
-                    f"from {golden.path}/meta.json's {str(stale_hash)[:12]}: the fixture or a mesh/texture "
-                    f"it references changed after the golden was rendered.\n"
+                    f"{name} [{pass_name}]: STALE golden: {reason}.\n"
                     f"  A stale golden is not a regression verdict: the picture may have changed on purpose.\n"
                     f"  If the change was intended: python -m reference render {name}   (all: --stale)\n"
                     f"  A regression is a FAIL against a fresh golden. Against this stale one it {verdict}.\n"
@@ -261,6 +279,9 @@ class Harness:
         need = {"gbuffer": ["gbuffer"], "book": ["book"], "pbr": ["pbr", "pbr_variance"]}[pass_name]
         absent = [k for k in need if getattr(golden, k) is None]
         return f"{golden.path}: no {', '.join(k + '.exr' for k in absent)}" if absent else ""
+
+    def pytest_deselected(self, items):
+        self.deselected += sum(isinstance(i, GoldenItem) for i in items)
 
     # ------------------------------------------------------------------ other tests' outcomes
     def _is_golden_nodeid(self, nodeid: str) -> bool:
@@ -291,6 +312,7 @@ class Harness:
 
     def _part(self) -> dict:
         return {"worker": self.worker_id, "records": list(self.records.values()),
+                "deselected": self.deselected,
                 "scenes": self.scene_facts, "timings": self.timings}
 
     def pytest_sessionfinish(self, session, exitstatus):
@@ -317,7 +339,8 @@ class Harness:
                     scenes[name] = facts
             for k, v in part["timings"].items():
                 timings[k] = timings.get(k, 0.0) + v
-        failed = self._emptiness(records)
+        deselected = max([self.deselected] + [part.get("deselected", 0) for part in parts])
+        failed = self._emptiness(records, session.exitstatus, deselected)
         timings["numeric tests (sum of durations)"] = sum(t["duration"] for t in self.tests.values())
         timings["session wall"] = time.perf_counter() - self.t_start
         info = {"finished": time.strftime("%Y-%m-%d %H:%M:%S"), "workers": max(self.workers, 1),
@@ -344,7 +367,7 @@ class Harness:
                 return True
         return False
 
-    def _emptiness(self, records) -> bool:
+    def _emptiness(self, records, exitstatus, deselected: int) -> bool:
         """Decide whether "nothing was compared" fails the session (see the module docstring)."""
         if not self._scenes_in_collection():
             self.notes.append("Golden comparisons were not collected (the scenes folder is not "
@@ -356,13 +379,29 @@ class Harness:
                               f"was compared. Add fixtures or point --scenes-dir at them.")
             return True
         if not self.golden_nodeids:
-            self.notes.append(f"Nothing was compared: all golden tests of the {len(fixtures)} "
-                              f"fixtures were deselected (-k/-m/--deselect) on purpose.")
-            return False
+            if exitstatus in (pytest.ExitCode.INTERRUPTED, pytest.ExitCode.USAGE_ERROR,
+                              pytest.ExitCode.INTERNAL_ERROR):
+                self.notes.append("FAILED: the session was interrupted before any golden "
+                                  "comparison ran (see the errors above).")
+                return True
+            if deselected:
+                self.notes.append(f"Nothing was compared: all {deselected} golden tests of the "
+                                  f"{len(fixtures)} fixtures were deselected (-k/-m/--deselect) on purpose.")
+                return False
+            self.notes.append(f"FAILED: {len(fixtures)} fixtures in {self.scenes_dir} but no golden "
+                              f"test ran.")
+            return True
         if not records:
             self.notes.append(f"FAILED: {len(self.golden_nodeids)} golden tests ran but no "
                               f"comparison record reached the controller (a worker crashed?).")
             return True
+        fixtures_names = {p.stem for p in fixtures}
+        unused = sorted(p.name for p in self.golden_dir.iterdir()
+                        if p.is_dir() and not p.name.startswith(".") and p.name not in fixtures_names) \
+            if self.golden_dir.is_dir() else []
+        if unused:
+            self.notes.append(f"Unused goldens (no fixture in {self.scenes_dir}): {', '.join(unused)}; "
+                              f"delete them if their fixture was removed on purpose.")
         if len(records) < len(self.golden_nodeids):
             self.notes.append(f"FAILED: {len(self.golden_nodeids)} golden tests ran but only "
                               f"{len(records)} comparison records were merged.")

@@ -18,7 +18,7 @@ from impl.scene import load_scene
 from reference.goldens import read_golden
 from reference.harness import options
 from reference.harness.compare import compare_pass
-from reference.harness.plugin import pbr_sampling
+from reference.harness.plugin import pbr_sampling, stale_reason
 
 
 def camera_shift_1px(scene):
@@ -104,7 +104,7 @@ def loaded(request):
     for name in CASES:
         scene = load_scene(harness.scenes_dir / f"{name}.toml")
         golden = read_golden(name, root=harness.golden_dir)
-        if not golden.exists or golden.meta.get("scene_sha256") != scene.sha256:
+        if not golden.exists or stale_reason(scene, golden):
             pytest.fail(f"negative controls need a fresh golden of {name} in {harness.golden_dir}: "
                         f"run  python -m reference render {name}")
         out[name] = (scene, golden, render(scene))

@@ -158,7 +158,7 @@ def test_deselecting_every_golden_test_on_purpose_passes_and_says_so(project):
     pytester.makepyfile(test_other="def test_x():\n    pass\n")
     res = pytester.runpytest_inprocess("-k", "test_x")
     assert res.ret == pytest.ExitCode.OK
-    res.stdout.fnmatch_lines(["*Nothing was compared: all golden tests of the 1 fixtures were deselected*"])
+    res.stdout.fnmatch_lines(["*Nothing was compared: all 2 golden tests of the 1 fixtures were deselected*"])
     res = pytester.runpytest_inprocess("test_other.py")     # scenes folder not in the run
     assert res.ret == pytest.ExitCode.OK
     res.stdout.fnmatch_lines(["*Golden comparisons were not collected*"])
