@@ -5,6 +5,8 @@ inputs; Python scalars do not promote (float32 arrays stay float32), integer/boo
 computed in float64.
 """
 
+import math
+
 import numpy as np
 
 __all__ = ["float_dtype", "as_float", "check_trailing", "flatten_batch"]
@@ -19,6 +21,10 @@ def float_dtype(*xs):
 
 def as_float(*xs):
     """Convert ``xs`` to arrays of their common floating dtype (a tuple, or one array for one input)."""
+    first = xs[0]
+    if type(first) is np.ndarray and first.dtype.kind == "f" and all(
+            type(x) is np.ndarray and x.dtype == first.dtype for x in xs):
+        return first if len(xs) == 1 else xs          # fast path: already one float dtype
     dt = float_dtype(*xs)
     out = tuple(np.asarray(x, dtype=dt) for x in xs)
     return out[0] if len(out) == 1 else out
@@ -42,8 +48,11 @@ def flatten_batch(arrays, cores):
     zero-stride view when an input is broadcast (the kernels accept any strides).
     """
     leads = [a.shape[:a.ndim - c] for a, c in zip(arrays, cores)]
+    if all(lead == leads[0] for lead in leads):       # fast path: nothing to broadcast
+        n = math.prod(leads[0])
+        return leads[0], [a.reshape((n,) + a.shape[a.ndim - c:]) for a, c in zip(arrays, cores)]
     lead = np.broadcast_shapes(*leads)
-    n = int(np.prod(lead, dtype=np.int64))
+    n = math.prod(lead)
     flat = []
     for a, c in zip(arrays, cores):
         core = a.shape[a.ndim - c:]
