@@ -98,7 +98,7 @@ def test_fixture_is_described_and_small(path):
 
 def lookup(doc, dotted):
     node = doc
-    for part in dotted.split("."):
+    for part in dotted.split(".") if dotted else ():
         if isinstance(node, list):
             node = node[int(part)]
         elif isinstance(node, dict):
@@ -130,6 +130,7 @@ FAMILIES = [
     (["ch15_backface_cull_back", "ch15_backface_cull_none", "ch15_backface_cull_front"],
      ["objects.0.cull", "objects.1.cull"]),
     (["ch14_strip_vs_list_strip", "ch14_strip_vs_list_list"], ["objects.0.mesh", "objects.0.indices"]),
+    (["ch02_cartesia_city", "ch02_cartesia_topdown"], ["camera"]),
 ]
 
 
@@ -278,6 +279,16 @@ def test_cartesia_layout_and_handedness():
     assert forward[2] > 0 and abs(forward[0]) < 1e-12                # looking north
     xs, _, _ = project(sc, np.stack([shop.position, police.position]))
     assert xs[0] < xs[1]                                              # east is to the right
+
+
+def test_cartesia_top_down_reads_like_the_map():
+    sc = scene("ch02_cartesia_topdown")
+    np.testing.assert_allclose(camera_basis(sc.camera)[2], [0, -1, 0])     # straight down
+    x, y, _ = project(sc, np.stack([obj(sc, "doughnut_shop").position, obj(sc, "police_station").position,
+                                    [0, 0, 5], [5, 0, 0]]))
+    assert x[0] < x[1] and y[0] < y[1]                  # shop west (left) and north (up) of the police
+    origin = project(sc, [[0, 0, 0]])
+    assert y[2] < origin[1][0] and x[3] > origin[0][0]   # north is up, east is right
 
 
 def test_handedness_markers_on_screen():
