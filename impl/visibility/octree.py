@@ -9,7 +9,9 @@
 * **Loose trees** (``looseness = k``, [DERIVED] k = 2): each node's bounds are its nominal cell
   scaled by k about its centre, so an object descends into the child holding its centre whenever
   it fits in that child's loose bounds; more objects sink deeper, at the cost of overlap.
-* **Objects outside the root** stay at the root (the root "holds the whole scene").
+* **Root**: by default the square (quadtree) or cube (octree) from the objects' minimum corner
+  whose side is their largest extent; objects outside a given root stay at the root (the root
+  "holds the whole scene").
 * **Ray trace** (listing 16.2, corrected: the object test receives and updates ``min_t``): prune
   nodes the segment ``[0, min_t]`` misses, test the node's objects, then visit the children
   near-first: the child holding the ray origin, then its neighbour across the first axis, then
@@ -62,9 +64,12 @@ class SpatialTree:
         self.looseness = float(looseness)
         self.box_min, self.box_max = box_min, box_max
         valid = np.all(box_min <= box_max, axis=1)
-        if root_min is None:
+        if root_min is None:                 # a square / cube over the tree axes (16.4)
             root_min = box_min[valid].min(axis=0) if valid.any() else np.zeros(3)
             root_max = box_max[valid].max(axis=0) if valid.any() else np.zeros(3)
+            side = float((root_max - root_min)[self.axes].max())
+            root_max = root_max.copy()
+            root_max[self.axes] = root_min[self.axes] + side
         self._build(np.asarray(root_min, float), np.asarray(root_max, float), np.flatnonzero(valid),
                     max_depth, max_objects, min_size)
 
@@ -199,25 +204,24 @@ class SpatialTree:
         return RayResult(state["t"], state["obj"], state["visits"])
 
     def frustum_query(self, view: View, exact: bool = False) -> TreeQuery:
-        """Potentially visible objects (16.1 tests down the hierarchy, 16.2)."""
+        """Potentially visible objects (16.1 tests down the hierarchy, 16.2), one level of the
+        tree at a time (one batched box test per level)."""
         selected, visited, tested = [], 0, 0
-        stack = [0]
-        while stack:
-            node = stack.pop()
-            visited += 1
-            cls = classify_boxes(view, self.bound_min[node:node + 1], self.bound_max[node:node + 1],
-                                 exact=False)[0]
-            if cls == ACCEPTED:
+        frontier = np.zeros(1, int) if self.node_count else np.zeros(0, int)
+        while len(frontier):
+            visited += len(frontier)
+            cls = classify_boxes(view, self.bound_min[frontier], self.bound_max[frontier], exact=False)
+            for node in frontier[cls == ACCEPTED]:          # whole subtree, no further tests
                 selected.append(self.objects[self.node_start[node]:self.node_start[self.subtree_end[node]]])
-                continue
-            if cls != CLIPPED:
-                continue
-            objs = self.node_objects(node)
+            straddling = frontier[cls == CLIPPED]
+            objs = np.concatenate([self.node_objects(k) for k in straddling]) if len(straddling) \
+                else np.zeros(0, int)
             if len(objs):
                 tested += len(objs)
                 selected.append(objs[boxes_visible(view, self.box_min[objs], self.box_max[objs], exact)])
-            stack.extend(self.children(node))
-        found = np.sort(np.concatenate(selected)) if selected else np.zeros(0, int)
+            children = self.child_index[straddling].ravel()
+            frontier = children[children >= 0]
+        found = np.sort(np.concatenate(selected)).astype(int) if selected else np.zeros(0, int)
         return TreeQuery(found, visited, tested)
 
 
