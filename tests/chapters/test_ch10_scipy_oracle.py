@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings, strategies as st
+from hypothesis import given, settings, strategies as st
 from scipy.spatial.transform import Rotation as R
 from scipy.spatial.transform import Slerp
 
@@ -183,7 +183,6 @@ def test_rotate_tiny_huge_vectors(q, exponent):
 @given(quat, st.floats(-1.5, 1.5))
 def test_log_exp_pow_extremes(q, t):
     q = q if q[0] >= 0 else -q
-    assume(abs(q[0]) < 1 or True)
     out = Q.pow(q, t)
     assert np.all(np.isfinite(out)) and Q.magnitude(out) == pytest.approx(1, abs=TOL)
     assert np.allclose(Q.exp(Q.log(q)), q, atol=TOL)
