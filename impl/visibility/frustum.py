@@ -17,17 +17,18 @@ from __future__ import annotations
 import numpy as np
 
 from impl.geometry import aabb_corners, classify_sphere_plane
+from impl.render.clip import outcodes   # listing 16.1: the renderer's outcodes (eq. 15.3, fig. 16.2)
 
 from .view import View
 
 __all__ = [
     "LEFT", "RIGHT", "BOTTOM", "TOP", "NEAR", "FAR",
     "REJECTED", "ACCEPTED", "CLIPPED", "CLIPPED_AWAY",
-    "BOX_FACES", "outcodes", "classify_boxes", "boxes_visible", "clip_polygon",
+    "BOX_FACES", "outcodes", "to_clip", "classify_boxes", "boxes_visible", "clip_polygon",
     "frustum_planes", "spheres_visible", "frustum_corners",
 ]
 
-# Fig. 16.2: bit per clip plane, set when the point is outside that plane.
+# Fig. 16.2: bit per clip plane, set when the point is outside that plane (as impl.render.clip).
 LEFT, RIGHT, BOTTOM, TOP, NEAR, FAR = 0x01, 0x02, 0x04, 0x08, 0x10, 0x20
 
 # Box classifications returned by classify_boxes.
@@ -50,17 +51,9 @@ def _clip_plane_vectors(clip_style: str) -> np.ndarray:
                      [0, -1, 0, 1], near, [0, 0, -1, 1]], float)
 
 
-def outcodes(clip: np.ndarray, clip_style: str = "opengl") -> np.ndarray:
-    """6-bit outcodes (listing 16.1) of clip-space points ``(..., 4)`` -> ``(...,)`` uint8."""
-    clip = np.asarray(clip, float)
-    if clip.shape[-1:] != (4,):
-        raise ValueError(f"expected clip-space points of shape (..., 4), got {clip.shape}")
-    outside = clip @ _clip_plane_vectors(clip_style).T < 0.0          # (..., 6)
-    return (outside * (1 << np.arange(6))).sum(axis=-1).astype(np.uint8)
-
-
-def _to_clip(points: np.ndarray, world_to_clip: np.ndarray) -> np.ndarray:
-    return points @ world_to_clip[:3] + world_to_clip[3]
+def to_clip(points, view: View) -> np.ndarray:
+    """World points ``(..., 3)`` -> clip space ``(..., 4)``."""
+    return np.asarray(points, float) @ view.world_to_clip[:3] + view.world_to_clip[3]
 
 
 def clip_polygon(polygon: np.ndarray, clip_style: str = "opengl") -> np.ndarray:
@@ -106,8 +99,7 @@ def classify_boxes(view: View, box_min: np.ndarray, box_max: np.ndarray,
                          f"{box_min.shape} and {box_max.shape}")
     empty = np.any(~(box_min <= box_max), axis=1)        # empty (min > max) or NaN boxes
     safe_min = np.where(empty[:, None], 0.0, box_min)
-    clip = _to_clip(aabb_corners(safe_min, np.where(empty[:, None], 0.0, box_max)),
-                    view.world_to_clip)                   # (N, 8, 4)
+    clip = to_clip(aabb_corners(safe_min, np.where(empty[:, None], 0.0, box_max)), view)  # (N, 8, 4)
     codes = outcodes(clip, view.clip_style)
     code_and = np.bitwise_and.reduce(codes, axis=1)
     code_or = np.bitwise_or.reduce(codes, axis=1)

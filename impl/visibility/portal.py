@@ -22,7 +22,7 @@ import numpy as np
 
 from impl.geometry import aabb_corners
 
-from .frustum import BOX_FACES, boxes_visible, clip_polygon, frustum_corners
+from .frustum import BOX_FACES, boxes_visible, clip_polygon, frustum_corners, to_clip
 from .view import View, clip_to_screen
 
 __all__ = ["Rect", "Portal", "PortalGraph", "PortalResult", "polygon_rect", "box_rect"]
@@ -45,11 +45,6 @@ class Rect:
         return self.x0 <= other.x0 and self.y0 <= other.y0 and other.x1 <= self.x1 and other.y1 <= self.y1
 
 
-def _to_clip(points, view: View) -> np.ndarray:
-    points = np.asarray(points, float)
-    return points @ view.world_to_clip[:3] + view.world_to_clip[3]
-
-
 def _rect_of_clip_polygons(polygons, view: View) -> Rect | None:
     pts = [clip_polygon(p, view.clip_style) for p in polygons]
     pts = [p for p in pts if len(p)]
@@ -63,7 +58,7 @@ def _rect_of_clip_polygons(polygons, view: View) -> Rect | None:
 def polygon_rect(view: View, polygon) -> Rect | None:
     """Screen bounding rectangle of a world polygon ``(K, 3)`` clipped to the frustum; ``None``
     when the polygon lies wholly outside it (16.6.2 step 2)."""
-    return _rect_of_clip_polygons([_to_clip(polygon, view)], view)
+    return _rect_of_clip_polygons([to_clip(polygon, view)], view)
 
 
 def box_rect(view: View, box_min, box_max) -> Rect | None:
@@ -73,7 +68,7 @@ def box_rect(view: View, box_min, box_max) -> Rect | None:
     inner = frustum_corners(view).mean(axis=0)
     if np.all(box_min <= inner) and np.all(inner <= box_max):
         return Rect(0.0, 0.0, float(view.width), float(view.height))
-    clip = _to_clip(aabb_corners(box_min, box_max), view)
+    clip = to_clip(aabb_corners(box_min, box_max), view)
     return _rect_of_clip_polygons([clip[list(f)] for f in BOX_FACES], view)
 
 

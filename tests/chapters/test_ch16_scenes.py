@@ -293,3 +293,16 @@ def test_bad_visibility_tables_raise_clear_errors():
     with pytest.raises(ValueError, match="expected a room among"):
         select_objects(scene("ch16_apartment_portals"),
                        portals=[{"rooms": ["bedroom1", "garage"], "vertices": [[0, 0, 0]] * 3}])
+
+
+def test_structures_are_built_once_per_objects_tuple():
+    sc = scene("ch16_quadtree_adaptive")
+    fresh = dataclasses.replace(sc, objects=tuple(list(sc.objects)))   # a new city for the memo
+    first = select_objects(fresh).stats
+    moved = select_objects(with_camera(fresh, [0.0, 6.0, -9.0], [0.0, 0.0, 0.0])).stats
+    assert not first["structure_cached"] and moved["structure_cached"]
+    assert moved["nodes_total"] == first["nodes_total"]
+    other = select_objects(fresh, max_objects=1).stats                   # other build keys
+    assert not other["structure_cached"] and other["nodes_total"] > first["nodes_total"]
+    shifted = dataclasses.replace(fresh, objects=fresh.objects[:-1])
+    assert not select_objects(shifted).stats["structure_cached"]
