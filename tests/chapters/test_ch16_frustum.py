@@ -129,3 +129,26 @@ def test_sphere_wholly_behind_one_plane_is_rejected():
     view = make_view()
     assert list(spheres_visible(view, [[0, 0, 5], [-20, 0, 5], [0, 0, -3]], [1, 1, 1])) == \
         [True, False, False]
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.tuples(st.floats(-80, 80), st.floats(-60, 60), st.floats(-20, 120)),
+       st.tuples(st.floats(0.1, 40), st.floats(0.1, 40), st.floats(0.1, 40)))
+def test_box_classification_agrees_with_sampling(corner, size):
+    """REJECTED / CLIPPED_AWAY boxes contain no sampled point inside the frustum; ACCEPTED boxes
+    have every sampled point inside; CLIPPED boxes are not wholly inside."""
+    view = make_view(fov=70, width=256, height=192)
+    lo = np.array(corner)
+    hi = lo + np.array(size)
+    cls = classify_boxes(view, lo[None], hi[None])[0]
+    rng = np.random.default_rng(1)
+    samples = lo + rng.uniform(0, 1, (4000, 3)) * (hi - lo)
+    inside = outcodes(clip_of(view, samples)) == 0
+    if cls in (REJECTED, CLIPPED_AWAY):
+        assert not inside.any()
+    elif cls == ACCEPTED:
+        assert inside.all()
+    else:
+        corners = np.array([[hi[0] if i & 1 else lo[0], hi[1] if i & 2 else lo[1], hi[2] if i & 4 else lo[2]]
+                            for i in range(8)])
+        assert np.any(outcodes(clip_of(view, corners)) != 0)
