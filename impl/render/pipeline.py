@@ -143,7 +143,9 @@ def _select(scene, objects, stats):
     if objects is None and scene.visibility.get("method"):
         try:
             from impl.visibility import select_objects
-        except ImportError:  # the visibility package is optional: render everything
+        except ImportError as exc:  # no select_objects (yet): render everything
+            if exc.name != "impl.visibility":
+                raise
             select_objects = None
         if select_objects is not None:
             selection = select_objects(scene)
@@ -270,7 +272,7 @@ def render(scene, *, ssaa: int | None = None, objects=None) -> RenderResult:
     buf = _Buffers(hn, wn)
     drawn, _, _ = _raster(frame, frame.opaque, buf, n_ss, width, height, directx)
     t2 = time.perf_counter()
-    color = np.empty((hn * wn, 3))
+    color = np.empty((hn * wn, 3), np.float32)   # linear colour of every sample
     color[:] = scene.image.background
     g = _GBuffer(height * width)
     _shade(frame, lit, None, color, False, g if n_ss == 1 else None, dense_buf=buf)
@@ -286,14 +288,14 @@ def render(scene, *, ssaa: int | None = None, objects=None) -> RenderResult:
         drawn += t_drawn
         _shade(frame, lit, tuple(a[:nfrag] for a in frags), color, True)
     if n_ss == 1:
-        resolved = color.reshape(height, width, 3).astype(np.float32)
+        resolved = color.reshape(height, width, 3)
     else:
-        resolved = color.reshape(height, n_ss, width, n_ss, 3).mean(axis=(1, 3)).astype(np.float32)
+        resolved = color.reshape(height, n_ss, width, n_ss, 3).mean(axis=(1, 3), dtype=np.float64).astype(np.float32)
     t4 = time.perf_counter()
     if n_ss != 1:
         buf = _Buffers(height, width)
         _raster(frame, frame.opaque, buf, 1, width, height, directx)
-        _shade(frame, lit, None, np.zeros((height * width, 3)), False, g, dense_buf=buf)
+        _shade(frame, lit, None, np.zeros((height * width, 3), np.float32), False, g, dense_buf=buf)
     gbuffer = g.as_dict(height, width)
     t5 = time.perf_counter()
     stats.update(objects_submitted=len(order), triangles_submitted=int(len(frame.tris)),

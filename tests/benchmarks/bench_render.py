@@ -32,6 +32,7 @@ from impl.render.camera import camera_basis, view_matrix, zoom_xy  # noqa: E402
 from impl.render.clip import clip_matrix  # noqa: E402
 from impl.render.raster import rasterize  # noqa: E402
 from impl.render.texture import pack_textures  # noqa: E402
+from impl.render.transform import model_to_world  # noqa: E402
 from impl.scene.model import (Camera, Fog, Image, Light, Lighting, Material, Object,  # noqa: E402
                               Scene)
 
@@ -58,12 +59,13 @@ def scene_at(obj, size, azimuth_deg):
 
 
 def bare_pass(obj, scene):
-    """Model->clip transform + coverage + depth: no lighting, no shading, no G-buffer."""
+    """Model->clip transform (the same compiled pass) + coverage + depth: no lighting, no
+    shading, no G-buffer."""
     size = scene.image.width
     eye, basis = camera_basis(scene.camera)
     zx, zy = zoom_xy(FOV, size, size)
     vc = view_matrix(eye, basis) @ clip_matrix(zx, zy, 0.1, 100.0)
-    clip = np.concatenate([obj.positions, np.ones((len(obj.positions), 1))], axis=1) @ vc
+    clip = model_to_world(obj, vc)[2]
     obj_int = np.array([[1, -1, 0, 1, 0]], np.int64)
     obj_f = np.zeros((1, 9))
     obj_f[0, 7] = 1.0
