@@ -4,9 +4,9 @@ Modules: :mod:`.view` (camera -> clip matrix), :mod:`.frustum` (outcodes, trivia
 accept, box-face clipping, sphere vs world planes, 16.1), :mod:`.bounds` (world AABBs of scene
 objects), :mod:`.grid` (16.3), :mod:`.octree` / :mod:`.quadtree` (16.4, listing 16.2, loose
 trees), :mod:`.bsp` (triangle BSP, 16.5.1), :mod:`.object_bsp` (object BSP, 16.5.2),
-:mod:`.pvs` (ID-buffer PVS, 16.6.1), :mod:`.portal` (portal rendering, 16.6.2) and
-:mod:`.select` (``select_objects(scene)``, driven by the fixture's ``[visibility]`` table, used
-by :func:`impl.render.render`).
+:mod:`.pvs` (ID-buffer PVS, 16.6.1), :mod:`.portal` (portal rendering, 16.6.2),
+:mod:`.debug` (top-down tree maps) and :mod:`.select` (``select_objects(scene)``, driven by
+the fixture's ``[visibility]`` table, used by :func:`impl.render.render`).
 """
 from .bsp import TriangleBSP, build_triangle_bsp
 from .frustum import classify_boxes, frustum_planes, outcodes, spheres_visible

@@ -319,3 +319,21 @@ def test_object_bsp_frustum_query_and_painters_order():
     assert visited < bsp.node_count
     order = bsp.back_to_front(view.eye)
     assert sorted(order) == list(range(len(lo)))
+
+
+def test_tree_map_draws_higher_levels_thicker():
+    from impl.visibility.debug import tree_map
+    lo, hi = np.array([[0.0, 0, 0], [1, 0, 1]]), np.array([[16.0, 1, 16], [2, 1, 2]])
+    image = tree_map(Quadtree(lo, hi, max_depth=2), size=64, highlight=[1])
+    dark = image.sum(axis=2) < 1.5
+    runs, count = [], 0                                # dark runs along a row between lines
+    for v in list(dark[40]) + [False]:
+        if v:
+            count += 1
+        elif count:
+            runs.append(count)
+            count = 0
+    # 4 px per unit; borders of neighbours add up: root edge 3, leaf seams 1 + 1, centre 2 + 2
+    assert runs == [3, 2, 4, 2, 3]
+    orange = np.all(np.isclose(image, [1.0, 0.55, 0.1]), axis=2)
+    assert orange[58:61, 4:8].any() and orange.sum() < 40
