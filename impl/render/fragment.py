@@ -58,9 +58,10 @@ def shade_fragments(dense, frag_sample, frag_tri, frag_b1, frag_b2, blend, color
         else:
             u, v = b1, b2
         tex = obj_int[obj, O_TEX]
+        alpha = obj_f[obj, O_OPACITY]
         if tex >= 0:
             sample_rgba(texels, tex_info, tex, u, v, rgba)
-        alpha = obj_f[obj, O_OPACITY] * rgba[3]
+            alpha *= rgba[3]
         mode = obj_int[obj, O_SHADING]
         nx = ny = nz = 0.0
         if mode == PHONG or want_g:

@@ -254,6 +254,14 @@ def test_alpha_blending_and_alpha_test():
     assert res.gbuffer["object_id"][24, 32] == 2 and np.allclose(res.color[24, 32], [0, 0, 1])
     keep = dataclasses.replace(cut, material=dataclasses.replace(cut.material, alpha_cutoff=0.2))
     assert render(make_scene([keep, back])).gbuffer["object_id"][24, 32] == 1
+    # transparent objects: a textured one (alpha = opacity * texel alpha) then an untextured one
+    # (alpha = opacity alone, not the previous object's texel alpha)
+    textured = quad_object(-2, -1, -0.5, 1, 3.0, material=make_material((1, 0, 0), texture=tex, opacity=0.5))
+    plain = quad_object(0.5, -1, 2, 1, 3.0, material=make_material((1, 0, 0), opacity=0.5))
+    wall = quad_object(-6, -6, 6, 6, 6.0, material=make_material((0.0, 0.0, 1.0)), name="wall")
+    res = render(make_scene([textured, plain, wall]))
+    assert np.allclose(res.color[24, 20], [0.15, 0, 0.85], atol=1e-6)   # alpha 0.5 * 0.3
+    assert np.allclose(res.color[24, 44], [0.5, 0, 0.5], atol=1e-6)
 
 
 def test_supersampling_averages_an_ordered_grid():
