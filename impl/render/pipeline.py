@@ -290,7 +290,8 @@ def render(scene, *, ssaa: int | None = None, objects=None) -> RenderResult:
     if n_ss == 1:
         resolved = color.reshape(height, width, 3)
     else:
-        resolved = color.reshape(height, n_ss, width, n_ss, 3).mean(axis=(1, 3), dtype=np.float64).astype(np.float32)
+        samples = color.reshape(height, n_ss, width, n_ss, 3)
+        resolved = samples.mean(axis=(1, 3), dtype=np.float64).astype(np.float32)   # box filter
     t4 = time.perf_counter()
     if n_ss != 1:
         buf = _Buffers(height, width)

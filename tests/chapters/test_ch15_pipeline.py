@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from impl.render import render
-from impl.scene.model import (Attenuation, Camera, Fog, Image, Light, Lighting, Material, Object,
+from impl.scene.model import (Attenuation, Camera, Image, Light, Lighting, Material, Object,
                               Scene)
 
 
