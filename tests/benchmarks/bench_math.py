@@ -3,7 +3,7 @@
 Usage: ``python tests/benchmarks/bench_math.py [--n 1000000] [--repeat 5]``. Prints a markdown
 table and writes ``tests/benchmarks/results/math.md``. Batched kernels at N items (median of
 ``repeat`` runs, after a warm-up call that also compiles the numba kernels); single-object class
-operations per call in microseconds (best of 5 timeit runs). Report ratios: the machine is shared.
+operations per call in microseconds (best of 15 timeit runs). Report ratios: the machine is shared.
 """
 
 import argparse
@@ -105,8 +105,11 @@ def median_time(f, repeat):
     return statistics.median(ts)
 
 
-def per_call_us(f, number=100_000):
-    return min(timeit.repeat(f, number=number, repeat=5)) / number * 1e6
+def per_call_us(f, repeat=15, seconds=0.02):
+    """Best of ``repeat`` runs of about ``seconds`` each (the minimum filters out the moments
+    when other jobs hold the CPU)."""
+    number = max(100, int(seconds / (timeit.timeit(f, number=100) / 100)))
+    return min(timeit.repeat(f, number=number, repeat=repeat)) / number * 1e6
 
 
 def quat_err(a, b):
@@ -177,7 +180,7 @@ def main(argv=None):
         uo, un = per_call_us(ours), per_call_us(ref)
         singles.append((name, uo, un))
         print(f"{name:22s} ours {uo:6.3f} us/call  numpy {un:6.3f} us/call", flush=True)
-    batched_single = ("batched Q.book_product on one (4,) pair", per_call_us(lambda: Q.book_product(nqa, nqb), 20_000))
+    batched_single = ("batched Q.book_product on one (4,) pair", per_call_us(lambda: Q.book_product(nqa, nqb)))
 
     lines = [
         "# impl.math benchmark (tests/benchmarks/bench_math.py)", "",
