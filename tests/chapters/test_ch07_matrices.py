@@ -69,6 +69,13 @@ def test_exercise_4_is_rotation_by_minus_90():
     assert Mx.vector_product([1, 0], m).tolist() == [0, -1]     # x -> -y
 
 
+def test_section_7_2_1_example_vector_erratum():
+    # 7.2.1 uses v = [1, -3, 4] (printed once as [1, -3, -4]): v M = 1 r1 - 3 r2 + 4 r3
+    m = np.array([[2.0, 1, 0], [-1, 2, 0], [0, 0, 3]])
+    assert np.array_equal(Mx.vector_product([1, -3, 4], m), m[0] - 3 * m[1] + 4 * m[2])
+    assert not np.array_equal(Mx.vector_product([1, -3, -4], m), m[0] - 3 * m[1] + 4 * m[2])
+
+
 def test_rows_are_images_of_basis_vectors():
     m = np.arange(9.0).reshape(3, 3)
     for i in range(3):
