@@ -107,7 +107,9 @@ def run_render(args) -> int:
     for name, status, timings, diffs, bad in rows:
         t = " ".join(f"{k}={v:.2f}s" for k, v in timings.items())
         line = f"{name:<36} {status:<8} {t}"
-        if diffs is not None:
+        if status in ("missing", "stale"):
+            line += f"  (re-render: python -m reference render {name})"
+        elif diffs is not None:
             worst = max(diffs.items(), key=lambda kv: kv[1] / tolerance(kv[0]))
             line += f"  max diff {worst[0]}={worst[1]:.3g}"
             if bad:
