@@ -56,7 +56,7 @@ class _JitBackend:
         by_name = {name: k for k, name in enumerate(built.shape_names)}
         reg = {int(dr.reinterpret_array(self.mi.UInt32, self.mi.ShapePtr(s))[0]): by_name[s.id()]
                for s in self.scene.shapes()}
-        self.lut = np.full(max(reg) + 1, -1, np.int64)   # registry id -> fixture index
+        self.lut = np.full(max(reg, default=0) + 1, -1, np.int64)   # registry id -> fixture index
         for r, k in reg.items():
             self.lut[r] = k
 

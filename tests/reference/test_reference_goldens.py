@@ -156,3 +156,39 @@ def test_scalar_fallback_renders_the_same_images(tmp_path):
     np.testing.assert_allclose(scalar["depth"][same], ours.gbuffer["depth"][same], rtol=1e-5)
     close = np.isclose(scalar["book"], ours.book, atol=1e-5).all(axis=-1)
     assert close.mean() > 0.995
+
+
+FALLBACK_SCRIPT = """
+import os, warnings
+os.environ.pop("DRJIT_LIBLLVM_PATH", None)
+os.environ.pop("REFERENCE_VARIANT", None)
+import reference.variant as v
+v.find_libllvm = lambda: None          # a machine without LLVM >= 16
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    v.mitsuba()
+print(v.chosen_variant())
+print([str(w.message) for w in caught if issubclass(w.category, RuntimeWarning)])
+"""
+
+
+def test_without_llvm_16_the_variant_falls_back_to_scalar_with_a_hint():
+    out = _run(["-c", FALLBACK_SCRIPT])
+    assert out.returncode == 0, out.stderr
+    variant, warnings_text = out.stdout.strip().splitlines()[-2:]
+    assert variant == "scalar_rgb" and "apt-get install libllvm19" in warnings_text
+
+
+def test_the_variant_cannot_change_within_a_process():
+    from reference.variant import chosen_variant, mitsuba
+    mitsuba()
+    other = "scalar_rgb" if chosen_variant() == "llvm_ad_rgb" else "llvm_ad_rgb"
+    with pytest.raises(ValueError, match="already uses"):
+        mitsuba(other)
+
+
+def test_a_scene_without_objects_renders_the_background():
+    sc = rs.scene("void", [], width=8, height=6, background=(0.3, 0.2, 0.1))
+    r = render_scene(sc)
+    assert (r.gbuffer["object_id"] == 0).all()
+    np.testing.assert_allclose(r.book, np.broadcast_to([0.3, 0.2, 0.1], (6, 8, 3)), atol=1e-7)

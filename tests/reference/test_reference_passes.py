@@ -221,16 +221,18 @@ def test_fog_matches_the_book_example():
             assert book[0, 0, 0] < 0.87      # radial: corners are farther, more fog
 
 
-def test_flat_is_constant_per_triangle_and_gouraud_interpolates_vertex_light():
+@pytest.mark.parametrize("with_normals", [True, False])
+def test_flat_is_constant_per_triangle_and_gouraud_interpolates_vertex_light(with_normals):
     """A point light near one corner of a big triangle: flat gives one colour (evaluated at the
     centroid), Gouraud is linear in the 3D barycentrics of the vertex values (max at that
-    vertex), Phong peaks inside."""
+    vertex), Phong peaks inside. Without vertex normals the face normal is used at the corners."""
     tri = (np.array([[-2.0, -1.5, 0], [0, 2, 0], [2, -1.5, 0]]), np.array([[0, 1, 2]], np.int32),
            np.tile([0.0, 0.0, -1.0], (3, 1)), None)
     light = rs.point((-1.8, -1.3, -0.3), attenuation=("none", 0.0, 0.0))
     out = {}
     for mode in ("flat", "gouraud", "phong"):
-        sc = rs.scene(mode, [rs.obj("t", tri, shading=mode, with_uvs=False)], lights=[light],
+        sc = rs.scene(mode, [rs.obj("t", tri, shading=mode, with_uvs=False, with_normals=with_normals)],
+                      lights=[light],
                       cam=rs.camera((0, 0, -5)), width=48, height=36)
         g, book = passes(sc)
         out[mode] = (g, book[..., 0])
