@@ -26,7 +26,7 @@ SHADING_MODES = {"flat": FLAT, "gouraud": GOURAUD, "phong": PHONG}
 def shade_fragments(dense, frag_sample, frag_tri, frag_b1, frag_b2, blend, color, tris, tri_obj,
                     positions, normals, uvs, face_diff, face_spec, vert_diff, vert_spec, vert_fog,
                     obj_int, obj_f, texels, tex_info, lights, frame, want_g, depth, obj_ids,
-                    tri_offset, g_depth, g_ids, g_normal, g_geo, g_uv, g_albedo):
+                    tri_offset, g_depth, g_object_id, g_triangle_id, g_normal, g_geo, g_uv, g_albedo):
     """Shade fragment k (triangle ``frag_tri[k]``, barycentrics (1 - b1 - b2, b1, b2)) into
     ``color[s]``, s = ``frag_sample[k]`` (or s = k when ``dense``: the fragment arrays are then
     the flattened sample buffers and samples with triangle -1 are skipped); blend (over what is
@@ -95,8 +95,8 @@ def shade_fragments(dense, frag_sample, frag_tri, frag_b1, frag_b2, blend, color
                 g_albedo[s, c] = m_diff
         if want_g:
             g_depth[s] = depth[s]
-            g_ids[s, 0] = obj_ids[obj]
-            g_ids[s, 1] = t - tri_offset[obj]
+            g_object_id[s] = obj_ids[obj]
+            g_triangle_id[s] = t - tri_offset[obj]
             g_normal[s, 0], g_normal[s, 1], g_normal[s, 2] = nx, ny, nz
             g_uv[s, 0], g_uv[s, 1] = u, v
             ex, ey, ez = positions[ib, 0] - px0, positions[ib, 1] - py0, positions[ib, 2] - pz0

@@ -196,7 +196,7 @@ def _shade(frame, lit, frags, color, blend, gbuf=None, dense_buf=None):
                     frame.positions, frame.normals, frame.uvs, *lit[:5], frame.obj_int, frame.obj_f,
                     frame.texels, frame.tex_info, lit[5], lit[6], gbuf is not None, depth,
                     (frame.fixture_index + 1).astype(np.int32), frame.tri_offset.astype(np.int32),
-                    g.depth, g.ids, g.normal, g.geo_normal, g.uv, g.albedo)
+                    g.depth, g.object_id, g.triangle_id, g.normal, g.geo_normal, g.uv, g.albedo)
 
 
 class _GBuffer:
@@ -204,8 +204,8 @@ class _GBuffer:
 
     def __init__(self, n):
         self.depth = np.full(n, np.inf, np.float32)
-        self.ids = np.zeros((n, 2), np.int32)
-        self.ids[:, 1] = -1
+        self.object_id = np.zeros(n, np.int32)
+        self.triangle_id = np.full(n, -1, np.int32)
         self.normal, self.geo_normal = np.zeros((n, 3), np.float32), np.zeros((n, 3), np.float32)
         self.uv, self.albedo = np.zeros((n, 2), np.float32), np.zeros((n, 3), np.float32)
 
@@ -214,8 +214,8 @@ class _GBuffer:
                 "normal": self.normal.reshape(height, width, 3),
                 "geo_normal": self.geo_normal.reshape(height, width, 3),
                 "uv": self.uv.reshape(height, width, 2),
-                "object_id": np.ascontiguousarray(self.ids[:, 0]).reshape(height, width),
-                "triangle_id": np.ascontiguousarray(self.ids[:, 1]).reshape(height, width),
+                "object_id": self.object_id.reshape(height, width),
+                "triangle_id": self.triangle_id.reshape(height, width),
                 "albedo": self.albedo.reshape(height, width, 3)}
 
 

@@ -137,6 +137,7 @@ def cold_start(cache_dir=None):
 
 
 def main():
+    load_before = os.getloadavg()[0]
     rows = []
     for rings, size in [(224, 512), (708, 1024)]:
         mesh, obj = sphere_object(rings)
@@ -152,14 +153,16 @@ def main():
         print(rows[-1][:5], flush=True)
     cold = cold_start(tempfile.mkdtemp(prefix="numba-cold-"))
     warm = cold_start()
-    write_report(rows, cold, warm)
+    write_report(rows, cold, warm, (load_before, os.getloadavg()[0]))
 
 
-def write_report(rows, cold, warm):
+def write_report(rows, cold, warm, load):
     lines = ["# Renderer benchmark (`tests/benchmarks/bench_render.py`)", "",
              f"Machine: {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, "
              f"Python {platform.python_version()}; single-threaded numba kernels. Timings are "
-             "medians over frames (min in brackets), camera azimuth changed every frame.", "",
+             "medians over frames (min in brackets), camera azimuth changed every frame. "
+             f"1-minute load average {load[0]:.1f} before, {load[1]:.1f} after (other jobs share "
+             "the machine; compare ratios, not absolute times).", "",
              "Scene: uv_sphere, one directional light, Gouraud, radial fog, ambient, G-buffer written; "
              "VTK: pyvista offscreen, smooth shading, one light, `render()` + screenshot readback "
              "(no fog: VTK has none).", "",
