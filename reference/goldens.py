@@ -113,7 +113,8 @@ def _feed(h, x) -> None:
             if f.name not in ("path", "sha256"):       # where the checkout lives is not content
                 h.update(f.name.encode())
                 _feed(h, getattr(x, f.name))
-    elif isinstance(x, np.ndarray):
+    elif isinstance(x, (np.ndarray, np.generic)):      # bytes, not repr (stable across numpy versions)
+        x = np.asarray(x)
         h.update(f"{x.dtype.str}{x.shape}".encode())
         h.update(np.ascontiguousarray(x).tobytes())
     elif isinstance(x, (list, tuple)):
