@@ -33,6 +33,20 @@ F_SPEC_MODEL, F_AMB_ON, F_DIFF_ON, F_SPEC_ON, F_CLAMP = 15, 16, 17, 18, 19
 FRAME_SIZE = 20
 
 
+def clamp_color(color) -> np.ndarray:
+    """15.4.1: clamp each component to [0, 1] (what the pipeline does when [lighting] clamp is
+    on); shifts the hue of over-bright colours: (1, 2, 1) -> (1, 1, 1)."""
+    return np.clip(np.asarray(color, dtype=np.float64), 0.0, 1.0)
+
+
+def scale_color_to_max(color) -> np.ndarray:
+    """15.4.1's alternative: divide by the largest component when it exceeds 1, keeping the
+    hue: (1, 2, 1) -> (0.5, 1, 0.5). Works on (..., 3) arrays."""
+    c = np.asarray(color, dtype=np.float64)
+    peak = np.max(c, axis=-1, keepdims=True)
+    return np.where(peak > 1.0, c / np.where(peak > 1.0, peak, 1.0), c)
+
+
 def pack_lights(lights) -> np.ndarray:
     """(L, LIGHT_COLUMNS) float64 rows for a sequence of scene ``Light`` objects."""
     rows = np.zeros((max(len(lights), 0), LIGHT_COLUMNS))

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from impl.render import render
-from impl.render.shading import (fog_density, linear_ramp, pack_frame, pack_lights, shade_points,
-                                 spot_cone)
+from impl.render.shading import (clamp_color, fog_density, linear_ramp, pack_frame, pack_lights,
+                                 scale_color_to_max, shade_points, spot_cone)
 from impl.scene.model import Attenuation, Fog, Light, Lighting
 from test_ch15_pipeline import make_material, make_object, make_scene, quad_object
 
@@ -38,6 +38,30 @@ def test_book_specular_example_phong_and_blinn():
         d, s, _ = shade_points(p, n, 8.0, pack_lights(light), f)
         assert s[0, 0] == pytest.approx(expect, abs=1e-4)
         assert d[0, 0] == pytest.approx(math.cos(math.pi / 4), abs=1e-12)   # Lambert = cos theta
+
+
+def test_colour_clamp_versus_scaling_by_the_largest_component():
+    assert np.allclose(clamp_color([1, 2, 1]), [1, 1, 1])              # hue shifts to white
+    assert np.allclose(scale_color_to_max([1, 2, 1]), [0.5, 1, 0.5])    # hue kept
+    assert np.allclose(scale_color_to_max([[0.2, 0.5, 0.1]]), [[0.2, 0.5, 0.1]])
+    assert np.allclose(np.array([0.5, 0.2, 1.0]) * np.array([0.5, 1.0, 0.2]), [0.25, 0.2, 0.2])
+
+
+def test_reflection_vector_is_unit_and_mirrors_l_about_n():
+    rng = np.random.default_rng(5)
+    n = rng.normal(size=(100, 3))
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    l = rng.normal(size=(100, 3))
+    l /= np.linalg.norm(l, axis=1, keepdims=True)
+    ndl = np.einsum("ij,ij->i", n, l)[:, None]
+    r = 2 * ndl * n - l                                   # eq. 15.8's r
+    assert np.allclose(np.linalg.norm(r, axis=1), 1, atol=1e-12)
+    assert np.allclose(np.einsum("ij,ij->i", r, n), ndl[:, 0], atol=1e-12)
+    # the Phong term in the kernel is (v . r)^m with that r: v = r gives the full highlight
+    p, nn = np.zeros((1, 3)), np.array([[0.0, 1.0, 0.0]])
+    light = directional(-np.array([1.0, 1.0, 0.0]) / math.sqrt(2))  # l = (1, 1, 0)/sqrt 2
+    f = frame_for(eye=(-3.0, 3.0, 0.0), lighting=Lighting(specular_model="phong"))  # v along r
+    assert shade_points(p, nn, 50.0, pack_lights([light]), f)[1][0, 0] == pytest.approx(1.0)
 
 
 def test_lambert_is_zero_from_behind_and_no_specular_there():
