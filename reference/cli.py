@@ -27,9 +27,11 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("names", nargs="*", metavar="NAME", help="fixture names (file stems in the scenes folder)")
     r.add_argument("--all", action="store_true", help="every fixture")
     r.add_argument("--missing", action="store_true", help="fixtures without a golden")
-    r.add_argument("--stale", action="store_true", help="fixtures whose golden has another scene hash")
+    r.add_argument("--stale", action="store_true",
+                   help="fixtures whose golden has another scene or content hash, or lacks a pass")
     r.add_argument("--check", action="store_true", help="re-render into a temp folder and compare; write nothing")
-    r.add_argument("--variant", choices=("llvm_ad_rgb", "scalar_rgb"), help="Mitsuba variant (default: llvm if it works)")
+    r.add_argument("--variant", choices=("llvm_ad_rgb", "scalar_rgb"),
+                   help="Mitsuba variant (default: llvm if it works)")
     r.add_argument("--scenes", type=Path, default=DEFAULT_SCENES, help="fixtures folder (default tests/scenes)")
     r.add_argument("--root", type=Path, default=Path("golden"), help="goldens folder (default golden/)")
     return p
