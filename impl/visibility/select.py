@@ -8,8 +8,9 @@ method         "frustum" | "grid" | "quadtree" | "octree" | "bsp" | "pvs" | "por
 exact_clipping true: boxes no single plane rejects are decided by clipping their faces (16.1.1);
                default false (they are kept: "often cheaper to just render")
 volume         frustum: "box" (AABB outcodes, default) or "sphere" (world planes, 13.15)
-cell_size      grid: cell edge (default: the largest object extent, so every object fits one
-               cell); ``axes`` = "xz" (default, 2D) or "xyz"; ``ring`` = 1 (neighbour margin)
+cell_size      grid: cell edge (default: twice the median object extent; objects larger than a
+               cell are kept aside and always tested); ``axes`` = "xz" (default, 2D) or "xyz";
+               ``ring`` = 1 (the neighbour margin of nearest-cell assignment)
 subdivision    quadtree/octree: "adaptive" (default: split nodes holding more than
                ``max_objects`` = 8) or "fixed" (every node splits down to ``max_depth``)
 max_depth      quadtree/octree (default 5) and bsp (default 16)
@@ -97,7 +98,8 @@ def _build(scene, method: str, params: dict) -> dict:
             raise ValueError(f"[visibility] axes: expected 'xz' or 'xyz', got {params['axes']!r}")
         valid = np.all(box_min <= box_max, 1)
         extent = (box_max - box_min)[valid][:, axes]
-        cell = float(params.get("cell_size", extent.max() if len(extent) else 1.0))
+        default = 2.0 * float(np.median(extent.max(axis=1))) if len(extent) else 1.0
+        cell = float(params.get("cell_size", default))
         built["grid"] = Grid(box_min, box_max, max(cell, 1e-9), axes=axes)
     elif method in ("quadtree", "octree"):
         subdivision = params.get("subdivision", "adaptive")

@@ -306,3 +306,11 @@ def test_structures_are_built_once_per_objects_tuple():
     assert not other["structure_cached"] and other["nodes_total"] > first["nodes_total"]
     shifted = dataclasses.replace(fresh, objects=fresh.objects[:-1])
     assert not select_objects(shifted).stats["structure_cached"]
+
+
+def test_grid_default_cell_size_bins_the_buildings_and_not_the_ground():
+    sc = scene("ch16_grid_city")
+    sc = dataclasses.replace(sc, visibility={"method": "grid"})
+    stats = select_objects(sc).stats
+    assert 100 < stats["cells_total"] < 10_000 and stats["cells_visited"] < stats["cells_total"]
+    assert_same_image(sc)
