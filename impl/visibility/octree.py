@@ -85,9 +85,10 @@ class SpatialTree:
         return clo, chi
 
     def _loose(self, lo, hi):
+        """Loose bounds (16.4): boxes ``(..., 3)`` scaled by ``looseness`` about their centres
+        along the tree axes."""
         c, h = (lo + hi) / 2.0, (hi - lo) / 2.0
-        h = h.copy()
-        h[self.axes] *= self.looseness
+        h[..., self.axes] *= self.looseness
         return c - h, c + h
 
     def _build(self, root_min, root_max, objects, max_depth, max_objects, min_size):
@@ -133,17 +134,11 @@ class SpatialTree:
             if self.child_index[k, -1] >= 0:
                 self.subtree_end[k] = self.subtree_end[self.child_index[k, -1]]
         # Query bounds: loose bounds, the root's grown to cover objects outside it.
-        self.bound_min, self.bound_max = self._loose_all()
+        self.bound_min, self.bound_max = self._loose(self.node_min, self.node_max)
         root_objs = self.node_objects(0)
         if len(root_objs):
             self.bound_min[0] = np.minimum(self.bound_min[0], self.box_min[root_objs].min(0))
             self.bound_max[0] = np.maximum(self.bound_max[0], self.box_max[root_objs].max(0))
-
-    def _loose_all(self):
-        c = (self.node_min + self.node_max) / 2.0
-        h = (self.node_max - self.node_min) / 2.0
-        h[:, self.axes] *= self.looseness
-        return c - h, c + h
 
     # -- inspection ---------------------------------------------------------------------------
     @property
