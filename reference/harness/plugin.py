@@ -243,8 +243,7 @@ class Harness:
                                 spp=spp, dof=dof)
             record["timings"]["compare"] = time.perf_counter() - t
             self.timings["comparisons"] += record["timings"]["compare"]
-            record.update(metrics=comp.metrics, gates=comp.gates, status=comp.status,
-                          near_threshold=comp.near_threshold)
+            record.update(metrics=comp.metrics, gates=comp.gates, status=comp.status)
             t = time.perf_counter()
             record["images"], record["diff_scale"] = report.write_comparison_images(
                 comp, self.report_dir, name, pass_name)
@@ -261,6 +260,7 @@ class Harness:
                     f"  A regression is a FAIL against a fresh golden. Against this stale one it {verdict}.\n"
                     f"  report: {page}")
                 raise GoldenFailure(record["message"])
+            record["near_threshold"] = comp.near_threshold
             if comp.status != "pass":
                 record["message"] = (f"{name} [{pass_name}]: FAIL against its golden\n  "
                                      + "\n  ".join(comp.failure_lines()) + f"\n  report: {page}")
