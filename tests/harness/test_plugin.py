@@ -9,6 +9,7 @@ import textwrap
 from pathlib import Path
 from types import ModuleType
 
+import numpy as np
 import pytest
 
 # pytester's in-process runs drop modules first imported inside them; re-importing a
@@ -88,9 +89,16 @@ def add_scene(pytester, fakes, name, body="", golden="same", golden_body=None):
     sha = hashlib.sha256(path.read_bytes()).hexdigest() if golden != "stale" else "0" * 64
     folder = pytester.path / "golden" / name
     folder.mkdir(parents=True)
+    pbr = {}
+    if "pbr" in raw:       # a noisy mean around the picture, with its per-sample variance
+        rng = np.random.default_rng(5)
+        var = np.full(pic.color.shape, 0.01, np.float32)
+        pbr = {"pbr": (pic.color + rng.normal(0, np.sqrt(0.01 / 64), pic.color.shape)).astype(np.float32),
+               "pbr_variance": var}
     write_golden_folder(folder, gbuffer=pic.gbuffer, book=pic.color,
-                        meta={"scene_sha256": sha, "spp": 16, "command": "test"},
-                        preview=(pic.color * 255).astype("uint8"))
+                        meta={"scene_sha256": sha, "spp": 1, "command": "test",
+                              "pbr": {"spp": 64, "images": 8}},
+                        preview=(pic.color * 255).astype("uint8"), **pbr)
     return path
 
 
@@ -142,6 +150,23 @@ def test_fail_missing_stale_and_error_statuses(project):
     assert status[("boom", "book")] == "error" and status[("typo", "book")] == "error"
     index = (pytester.path / "reports" / "index.html").read_text()
     assert index.count('data-status="fail"') == 1 and "failures only" in index
+
+
+def test_pbr_pass_is_a_z_test_against_the_golden_variance(project):
+    pytester, fakes = project
+    add_scene(pytester, fakes, "lambert", "[pbr]\n[fake]\nbrightness = 0.5\n")
+    add_scene(pytester, fakes, "biased", "[pbr]\n[fake]\nbrightness = 0.52\n",
+              golden_body="[pbr]\n[fake]\nbrightness = 0.5\n")
+    res = pytester.runpytest_inprocess("-k", "pbr")
+    res.assert_outcomes(passed=1, failed=1)
+    # a 4 % brightness error hides under the per-pixel noise (z < 1) but not under the bias bound
+    res.stdout.fnmatch_lines(["*biased [pbr]: FAIL against its golden*", "*bias_relative = *"])
+    pbr = {r["scene"]: r for r in results(pytester)["comparisons"]}
+    assert pbr["lambert"]["metrics"]["spp"] == 64 and pbr["lambert"]["metrics"]["dof"] == 7
+    assert pbr["lambert"]["metrics"]["z_pass_fraction"] == 1.0
+    assert pbr["biased"]["metrics"]["bias_relative"] > 0.005
+    assert pbr["biased"]["metrics"]["z_pass_fraction"] > 0.99
+    assert (pytester.path / "reports" / "img" / "biased" / "pbr-z.png").is_file()
 
 
 def test_a_session_that_compares_nothing_fails(project):
