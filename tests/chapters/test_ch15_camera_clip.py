@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from impl.render.camera import (camera_basis, fov_from_zoom, pixel_aspect, view_matrix, zoom_from_fov,
                                 zoom_xy)
@@ -173,3 +174,24 @@ def test_fig_15_24_off_axis_triangle_faces_the_eye_despite_positive_normal_z():
 def test_keep_screen_rejects_bad_mode():
     with pytest.raises(ValueError, match="cull mode"):
         keep_screen(np.zeros((3, 2)), "both")
+
+
+def _shoelace(p):
+    return 0.5 * abs(np.dot(p[:, 0], np.roll(p[:, 1], -1)) - np.dot(p[:, 1], np.roll(p[:, 0], -1)))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.floats(-10, 10), st.floats(-10, 10)), min_size=3, max_size=3),
+       st.floats(0, 2 * np.pi), st.floats(-5, 5))
+def test_clipping_a_triangle_by_a_half_plane_keeps_exactly_the_inside_part(tri, angle, offset):
+    tri = np.array(tri)
+    normal = np.array([np.cos(angle), np.sin(angle)])
+    out = clip_polygon(tri, normal, offset)
+    assert len(out) == 0 or len(out) >= 3
+    if len(out):
+        assert np.all(out @ normal + offset >= -1e-9)
+    # area of the kept part + area of the part clipped by the opposite half-plane = whole
+    other = clip_polygon(tri, -normal, -offset)
+    kept = _shoelace(out) if len(out) else 0.0
+    rest = _shoelace(other) if len(other) else 0.0
+    assert kept + rest == pytest.approx(_shoelace(tri), abs=1e-7 * (1 + _shoelace(tri)))
