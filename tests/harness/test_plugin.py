@@ -231,3 +231,16 @@ def test_xdist_workers_merge_into_one_report(project):
     index = (pytester.path / "reports" / "index.html").read_text()
     assert index.count('class="row"') == 8 and "merged from 2 xdist workers" in index
     assert not (pytester.path / "reports" / ".parts").exists()       # parts merged, then removed
+
+
+def test_xdist_loadgroup_keeps_each_scene_on_one_worker(project):
+    pytester, fakes = project
+    for name in ("a", "b", "c", "d"):
+        add_scene(pytester, fakes, name, "[fake]\n")
+    res = pytester.runpytest_subprocess("-n", "2", "--dist", "loadgroup")
+    res.assert_outcomes(passed=8)
+    assert sorted((pytester.path / "renders.log").read_text().split()) == list("abcd")  # once each
+    workers = {}
+    for r in results(pytester)["comparisons"]:
+        workers.setdefault(r["scene"], set()).add(r["worker"])
+    assert all(len(w) == 1 for w in workers.values())
