@@ -192,6 +192,24 @@ def write(frames, queries, bsps, quick):
         lines.append(f"| {r['mesh']} | {r['triangles']} | {r['build']:.1f} | {ratio} | {r['nodes']} | "
                      f"{r['fragments'] or '-'} | {r['splits'] or '-'} | {r['depth'] or '-'} |")
     lines += ["", "The normals anchor is one vectorised face-normal pass over the same triangles.", ""]
+    full = [r for r in frames if "full" in r]
+    culled = [r["culled"] for r in frames]
+    ql = queries[-1]
+    growth = ", ".join(f"{k} {ql[k] / q0[k]:.2f}x" for k in ("brute", "grid", "quadtree", "octree", "loose"))
+    lines += ["## Reading", "",
+              f"- Culling: the culled frame is {min(r['full'] / r['culled'] for r in full):.0f}x-"
+              f"{max(r['full'] / r['culled'] for r in full):.0f}x faster than submitting everything, with "
+              "identical images; from the smallest to the largest city the culled frame time stays within "
+              f"{max(culled) / min(culled):.2f}x (the submitted set is constant).",
+              f"- Query time for a {ql['n'] / q0['n']:.0f}x larger city: {growth}. The grid visits a constant "
+              "number of cells (16.3); the trees visit about log(N) nodes.",
+              "- Tight quadtrees/octrees keep objects that straddle a high-level centre line at that node "
+              "(16.4), so the objects they test grow with the city's side when rows of buildings fall on "
+              "node boundaries; the loose octree (k = 2) lets them sink and tests a constant number.",
+              f"- Triangle BSP: the box city (axis-aligned, coplanar faces) needs {bsps[0]['splits']} splits "
+              f"and reaches depth {bsps[0]['depth']}; the curved teapot splits "
+              f"{bsps[1]['splits'] / bsps[1]['triangles']:.2f} times per input triangle and reaches depth "
+              f"{bsps[1]['depth']}, since nearly every plane of a convex patch has all the others on one side.", ""]
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     RESULTS.write_text("\n".join(lines))
     print(f"wrote {RESULTS}")
