@@ -108,7 +108,8 @@ def results(pytester):
 
 def test_pass_renders_once_per_scene_and_writes_the_report(project):
     pytester, fakes = project
-    add_scene(pytester, fakes, "alpha", "[fake]\nbrightness = 0.5\n")
+    add_scene(pytester, fakes, "alpha", '[scene]\ndescription = "<script>x()</script>"\n'
+                                        "[fake]\nbrightness = 0.5\n")
     res = pytester.runpytest_inprocess("-v")
     res.assert_outcomes(passed=2)
     res.stdout.fnmatch_lines(["*scenes/alpha.toml::test_golden?alpha-gbuffer? PASSED*",
@@ -125,6 +126,7 @@ def test_pass_renders_once_per_scene_and_writes_the_report(project):
     assert "alpha" in index and "img/alpha/book-impl.png" in index
     page = (pytester.path / "reports" / "scenes" / "alpha.html").read_text()
     assert "flicker" in page and "brightness = 0.5" in page and "scene_sha256" in page
+    assert "<script>x()" not in page and "&lt;script&gt;x()" in page        # autoescaped
     for kind in ("impl", "golden", "diff", "ssim", "flip"):
         assert (pytester.path / "reports" / "img" / "alpha" / f"book-{kind}.png").is_file()
 
