@@ -180,6 +180,9 @@ def main(argv=None):
         uo, un = per_call_us(ours), per_call_us(ref)
         singles.append((name, uo, un))
         print(f"{name:22s} ours {uo:6.3f} us/call  numpy {un:6.3f} us/call", flush=True)
+    ta, tb = (1.0, 2.0, 3.0), (-4.0, 0.5, 2.0)
+    anchor = per_call_us(lambda: (ta[0] + tb[0], ta[1] + tb[1], ta[2] + tb[2]))
+    print(f"{'anchor: tuple add':22s} {anchor:6.3f} us/call", flush=True)
     batched_single = ("batched Q.book_product on one (4,) pair", per_call_us(lambda: Q.book_product(nqa, nqb)))
 
     lines = [
@@ -204,7 +207,10 @@ def main(argv=None):
     ]
     for name, uo, un in singles:
         lines.append(f"| {name} | {uo:.3f} | {un:.3f} | {un / uo:.1f}x |")
-    lines += ["", f"For comparison, the {batched_single[0]}: {batched_single[1]:.2f} us/call "
+    lines += ["", f"Load anchor measured in the same run: a plain-Python add of two 3-tuples costs {anchor:.3f} "
+              "us/call, so the class operations cost "
+              + ", ".join(f"{uo / anchor:.1f}x" for _, uo, _ in singles) + " of it (same order as the table).",
+              "", f"For comparison, the {batched_single[0]}: {batched_single[1]:.2f} us/call "
               "(the batched API is for arrays; use the classes for single objects).",
               "", "Agreement of every timed kernel with the references on 1,000 items: max error "
               f"{max(checks.values()):.1e}.", ""]
