@@ -34,6 +34,8 @@ import pytest
 from . import options, report
 from .compare import compare_pass
 
+#: Scenes, renders and goldens kept per worker; a scene's passes are adjacent in the
+#: collection, so a small cache gives one load/render/read per scene and bounded memory.
 RENDER_CACHE_SIZE = 4
 
 
@@ -181,6 +183,8 @@ class Harness:
                 self.scenes[path] = loader(path, root=self.scenes_dir)
             finally:
                 self.timings["scene loading"] += time.perf_counter() - t
+            while len(self.scenes) > RENDER_CACHE_SIZE:
+                self.scenes.pop(next(iter(self.scenes)))
         return self.scenes[path]
 
     def render(self, scene):
