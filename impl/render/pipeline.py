@@ -50,6 +50,12 @@ class Frame:
     tex_info: np.ndarray
     opaque: np.ndarray             # (F_opaque,) int64 triangle list in fixture order
     transparent: np.ndarray        # (F_transparent,) int64 in fixture order
+    tri_used: np.ndarray = None    # (F,) uint8, set by the rasteriser: triangle drawn
+    vert_used: np.ndarray = None   # (V,) uint8, set by the rasteriser: vertex of a drawn triangle
+
+    def __post_init__(self):
+        self.tri_used = np.zeros(len(self.tris), np.uint8)
+        self.vert_used = np.zeros(len(self.positions), np.uint8)
 
 
 def face_normals(positions, tris):
@@ -179,7 +185,8 @@ def _raster(frame, tri_list, buf, n_ss, width, height, directx, emit=False, capa
     scissor = np.array([0, 0, width, height], np.int64)
     drawn, nfrag = rasterize(frame.clip, frame.tris, tri_list, frame.tri_obj, frame.obj_int, frame.obj_f,
                              frame.uvs, frame.texels, frame.tex_info, directx, n_ss, scissor,
-                             buf.depth, buf.tri, buf.b1, buf.b2, emit, *frags)
+                             buf.depth, buf.tri, buf.b1, buf.b2, emit, *frags, frame.tri_used,
+                             frame.vert_used)
     return drawn, nfrag, frags
 
 
@@ -221,7 +228,8 @@ class _GBuffer:
 
 def _vertex_and_face_lighting(frame, lights, consts):
     """Gouraud: v_diff, v_spec, fog at the vertices of Gouraud objects; flat: the same at the
-    centroids of the triangles of flat objects (with the face normal). Others stay 0."""
+    centroids of the triangles of flat objects (with the face normal). Only vertices and
+    triangles the rasteriser drew are lit; everything else stays 0."""
     nv, nf = len(frame.positions), len(frame.tris)
     vert = [np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1)]
     face = [np.zeros((1, 3)), np.zeros((1, 3))]
@@ -231,7 +239,8 @@ def _vertex_and_face_lighting(frame, lights, consts):
             if len(vert[2]) != nv:
                 vert = [np.zeros((nv, 3)), np.zeros((nv, 3)), np.zeros(nv)]
             v0, v1 = frame.vert_range[o]
-            d, s, f = shade_points(frame.positions[v0:v1], frame.normals[v0:v1], gls, lights, consts)
+            d, s, f = shade_points(frame.positions[v0:v1], frame.normals[v0:v1], gls, lights, consts,
+                                   frame.vert_used[v0:v1])
             vert[0][v0:v1], vert[1][v0:v1], vert[2][v0:v1] = d, s, f
         elif mode == SHADING_MODES["flat"]:
             if len(face[0]) != nf:
@@ -240,15 +249,16 @@ def _vertex_and_face_lighting(frame, lights, consts):
             t1 = frame.tri_offset[o + 1] if o + 1 < len(frame.tri_offset) else nf
             tris = frame.tris[t0:t1]
             d, s, _ = shade_points(frame.positions[tris].mean(axis=1), face_normals(frame.positions, tris),
-                                   gls, lights, consts)
+                                   gls, lights, consts, frame.tri_used[t0:t1])
             face[0][t0:t1], face[1][t0:t1] = d, s
     return face[0], face[1], vert[0], vert[1], vert[2]
 
 
-def render(scene, *, ssaa: int | None = None, objects=None) -> RenderResult:
+def render(scene, *, ssaa: int | None = None, objects=None, gbuffer: bool = True) -> RenderResult:
     """Render a loaded ``impl.scene`` Scene (contract E). ``ssaa`` overrides ``scene.image.ssaa``
     (N for NxN samples per pixel); ``objects`` = fixture indices to submit (default: all, or the
-    ``[visibility]`` selection of ``impl.visibility.select_objects`` when the scene asks for one)."""
+    ``[visibility]`` selection of ``impl.visibility.select_objects`` when the scene asks for one);
+    ``gbuffer=False`` skips the G-buffer (``result.gbuffer`` is then empty) for colour-only use."""
     t0 = time.perf_counter()
     stats: dict = {}
     n_ss = scene.image.ssaa if ssaa is None else ssaa
@@ -264,19 +274,12 @@ def render(scene, *, ssaa: int | None = None, objects=None) -> RenderResult:
     directx = cam.clip_style == "directx"
     with np.errstate(all="ignore"):  # non-finite vertices are dropped by the rasteriser
         frame = pack_frame_geometry(scene, order, view_clip)
-    lights, consts = pack_lights(scene.lights), pack_frame(scene, eye, basis[2])
-    lit = _vertex_and_face_lighting(frame, lights, consts) + (lights, consts)
     t1 = time.perf_counter()
 
     wn, hn = width * n_ss, height * n_ss
     buf = _Buffers(hn, wn)
     drawn, _, _ = _raster(frame, frame.opaque, buf, n_ss, width, height, directx)
-    t2 = time.perf_counter()
-    color = np.empty((hn * wn, 3), np.float32)   # linear colour of every sample
-    color[:] = scene.image.background
-    g = _GBuffer(height * width)
-    _shade(frame, lit, None, color, False, g if n_ss == 1 else None, dense_buf=buf)
-    t3 = time.perf_counter()
+    frags = None
     if len(frame.transparent):
         capacity = hn * wn
         while True:
@@ -286,22 +289,32 @@ def render(scene, *, ssaa: int | None = None, objects=None) -> RenderResult:
                 break
             capacity = nfrag
         drawn += t_drawn
-        _shade(frame, lit, tuple(a[:nfrag] for a in frags), color, True)
+        frags = tuple(a[:nfrag] for a in frags)
+    t2 = time.perf_counter()
+    lights, consts = pack_lights(scene.lights), pack_frame(scene, eye, basis[2])
+    lit = _vertex_and_face_lighting(frame, lights, consts) + (lights, consts)
+    color = np.empty((hn * wn, 3), np.float32)   # linear colour of every sample
+    color[:] = scene.image.background
+    g = _GBuffer(height * width) if gbuffer else None
+    _shade(frame, lit, None, color, False, g if n_ss == 1 else None, dense_buf=buf)
+    if frags is not None:
+        _shade(frame, lit, frags, color, True)
+    t3 = time.perf_counter()
     if n_ss == 1:
         resolved = color.reshape(height, width, 3)
     else:
         samples = color.reshape(height, n_ss, width, n_ss, 3)
         resolved = samples.mean(axis=(1, 3), dtype=np.float64).astype(np.float32)   # box filter
     t4 = time.perf_counter()
-    if n_ss != 1:
+    if n_ss != 1 and gbuffer:  # the G-buffer at pixel centres (its colour is discarded)
         buf = _Buffers(height, width)
         _raster(frame, frame.opaque, buf, 1, width, height, directx)
         _shade(frame, lit, None, np.zeros((height * width, 3), np.float32), False, g, dense_buf=buf)
-    gbuffer = g.as_dict(height, width)
+    g_dict = g.as_dict(height, width) if gbuffer else {}
     t5 = time.perf_counter()
     stats.update(objects_submitted=len(order), triangles_submitted=int(len(frame.tris)),
                  triangles_drawn=int(drawn), ssaa=int(n_ss),
                  timings_ms={"prepare": 1e3 * (t1 - t0), "raster": 1e3 * (t2 - t1),
-                             "shade": 1e3 * (t3 - t2), "transparent_and_resolve": 1e3 * (t4 - t3),
-                             "gbuffer": 1e3 * (t5 - t4), "total": 1e3 * (t5 - t0)})
-    return RenderResult(resolved, gbuffer, stats)
+                             "light_and_shade": 1e3 * (t3 - t2), "resolve": 1e3 * (t4 - t3),
+                             "gbuffer_at_centres": 1e3 * (t5 - t4), "total": 1e3 * (t5 - t0)})
+    return RenderResult(resolved, g_dict, stats)

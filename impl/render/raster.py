@@ -91,7 +91,7 @@ def outcode(x, y, z, w, directx):
 @njit(cache=True, error_model="numpy")
 def rasterize(clip, tris, tri_list, tri_obj, obj_int, obj_f, uvs, texels, tex_info, directx,
               n_ss, scissor, depth, tri_buf, b1_buf, b2_buf, emit, frag_sample, frag_tri,
-              frag_b1, frag_b2):
+              frag_b1, frag_b2, tri_used, vert_used):
     """Rasterise the triangles ``tri_list`` (indices into ``tris``) in order.
 
     emit = False (opaque): depth-test and write ``depth`` / ``tri_buf`` / ``b1_buf`` /
@@ -99,7 +99,9 @@ def rasterize(clip, tris, tri_list, tri_obj, obj_int, obj_f, uvs, texels, tex_in
     emit = True (transparent): depth-test without writing and append fragments
     (sample index, triangle, b1, b2) in drawing order; returns the full count even when it
     exceeds the capacity of the ``frag_*`` arrays (the caller then grows them and repeats).
-    Returns (number of triangles that reached the rasteriser after cull and clip, fragments).
+    Returns (number of triangles that reached the rasteriser after cull and clip, fragments);
+    those triangles and their vertices are marked 1 in ``tri_used`` / ``vert_used`` (so that
+    lighting is evaluated only where it can be seen, 15.8).
     ``scissor`` = (x0, y0, x1, y1) in pixels. Non-finite vertices drop the triangle.
     Vertices inside the view volume are projected once; triangles with all three inside take
     the direct path, the others are clipped (15.9.2) and fanned.
@@ -185,6 +187,10 @@ def rasterize(clip, tris, tri_list, tri_obj, obj_int, obj_f, uvs, texels, tex_in
             if not counted:
                 drawn += 1
                 counted = True
+                tri_used[t] = 1
+                vert_used[ia] = 1
+                vert_used[ib] = 1
+                vert_used[ic] = 1
             x0, y0, x1, y1, x2, y2 = sx[i0], sy[i0], sx[i1], sy[i1], sx[i2], sy[i2]
             tl0 = is_top_left(x1, y1, x2, y2)
             tl1 = is_top_left(x2, y2, x0, y0)

@@ -172,11 +172,15 @@ def fog_at(px, py, pz, frame):
 
 
 @njit(cache=True, error_model="numpy")
-def light_points(points, normals, shininess, lights, frame, out_diff, out_spec, out_fog):
-    """v_diff, v_spec and fog density at many points (Gouraud vertices, flat-shaded centroids)."""
+def light_points(points, normals, shininess, lights, frame, mask, out_diff, out_spec, out_fog):
+    """v_diff, v_spec and fog density at many points (Gouraud vertices, flat-shaded centroids);
+    points with ``mask[k] == 0`` are skipped (an empty mask means all)."""
     d = np.empty(3)
     s = np.empty(3)
+    use_mask = mask.shape[0] == points.shape[0]
     for k in range(points.shape[0]):
+        if use_mask and mask[k] == 0:
+            continue
         lighting(points[k, 0], points[k, 1], points[k, 2], normals[k, 0], normals[k, 1],
                  normals[k, 2], shininess[k], lights, frame, d, s)
         out_diff[k, :] = d
@@ -184,12 +188,14 @@ def light_points(points, normals, shininess, lights, frame, out_diff, out_spec, 
         out_fog[k] = fog_at(points[k, 0], points[k, 1], points[k, 2], frame)
 
 
-def shade_points(points, normals, shininess, lights, frame):
-    """(v_diff, v_spec, fog) arrays for (N,3) points and unit normals; see ``light_points``."""
+def shade_points(points, normals, shininess, lights, frame, mask=None):
+    """(v_diff, v_spec, fog) arrays for (N,3) points and unit normals; see ``light_points``
+    (``mask``: uint8 (N,), 0 = skip, left 0 in the outputs)."""
     points = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
     normals = np.ascontiguousarray(normals, dtype=np.float64).reshape(-1, 3)
     gls = np.ascontiguousarray(np.broadcast_to(np.asarray(shininess, np.float64), len(points)))
-    out_d, out_s, out_f = np.empty((len(points), 3)), np.empty((len(points), 3)), np.empty(len(points))
+    out_d, out_s, out_f = np.zeros((len(points), 3)), np.zeros((len(points), 3)), np.zeros(len(points))
+    mask = np.zeros(0, np.uint8) if mask is None else np.ascontiguousarray(mask, dtype=np.uint8)
     light_points(points, normals, gls, np.ascontiguousarray(lights, dtype=np.float64).reshape(-1, LIGHT_COLUMNS),
-                 np.asarray(frame, dtype=np.float64), out_d, out_s, out_f)
+                 np.asarray(frame, dtype=np.float64), mask, out_d, out_s, out_f)
     return out_d, out_s, out_f

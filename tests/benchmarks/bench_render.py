@@ -76,7 +76,8 @@ def bare_pass(obj, scene):
     nf = len(obj.indices)
     rasterize(clip, obj.indices, np.arange(nf, dtype=np.int64), np.zeros(nf, np.int32), obj_int, obj_f,
               np.zeros((len(clip), 2)), texels, info, False, 1, np.array([0, 0, size, size], np.int64),
-              depth, tri, b1, b2, False, np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0), np.zeros(0))
+              depth, tri, b1, b2, False, np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0), np.zeros(0),
+              np.zeros(nf, np.uint8), np.zeros(len(clip), np.uint8))
     return tri
 
 
@@ -141,7 +142,8 @@ def main():
     rows = []
     for rings, size in [(224, 512), (708, 1024)]:
         mesh, obj = sphere_object(rings)
-        full = time_frames(lambda az: render(scene_at(obj, size, az)))
+        full = time_frames(lambda az: render(scene_at(obj, size, az), gbuffer=False))
+        with_g = time_frames(lambda az: render(scene_at(obj, size, az)))
         bare = time_frames(lambda az: bare_pass(obj, scene_at(obj, size, az)))
         res = render(scene_at(obj, size, 0))
         try:
@@ -149,7 +151,7 @@ def main():
         except Exception as exc:  # no offscreen OpenGL on this machine
             print(f"VTK failed: {exc}", file=sys.stderr)
             vtk = (float("nan"), float("nan"))
-        rows.append((len(mesh.indices), size, full, bare, vtk, res.stats))
+        rows.append((len(mesh.indices), size, full, bare, vtk, res.stats, with_g))
         print(rows[-1][:5], flush=True)
     cold = cold_start(tempfile.mkdtemp(prefix="numba-cold-"))
     warm = cold_start()
@@ -163,14 +165,19 @@ def write_report(rows, cold, warm, load):
              "medians over frames (min in brackets), camera azimuth changed every frame. "
              f"1-minute load average {load[0]:.1f} before, {load[1]:.1f} after (other jobs share "
              "the machine; compare ratios, not absolute times).", "",
-             "Scene: uv_sphere, one directional light, Gouraud, radial fog, ambient, G-buffer written; "
+             "Scene: uv_sphere, one directional light, Gouraud, radial fog, ambient; \"full lit frame\" = "
+             "`render(scene, gbuffer=False)` (the colour image), \"+ G-buffer\" = `render(scene)` (also the "
+             "seven contract-E G-buffer channels); bare = the same compiled model->clip pass + the "
+             "coverage/depth kernel, no lighting or shading; "
              "VTK: pyvista offscreen, smooth shading, one light, `render()` + screenshot readback "
              "(no fog: VTK has none).", "",
-             "| triangles | size | impl full (ms) | impl bare coverage+depth (ms) | VTK (ms) | "
-             "full/bare | VTK/full | drawn |", "|---|---|---|---|---|---|---|---|"]
-    for nt, size, full, bare, vtk, stats in rows:
-        lines.append(f"| {nt:,} | {size}^2 | {full[0]:.1f} [{full[1]:.1f}] | {bare[0]:.1f} [{bare[1]:.1f}] | "
-                     f"{vtk[0]:.1f} [{vtk[1]:.1f}] | {full[0] / bare[0]:.2f} | {vtk[0] / full[0]:.2f} | "
+             "| triangles | size | impl full lit frame (ms) | + G-buffer (ms) | impl bare coverage+depth (ms) "
+             "| VTK (ms) | full/bare | VTK/full | (full+G)/bare | VTK/(full+G) | drawn |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for nt, size, full, bare, vtk, stats, with_g in rows:
+        lines.append(f"| {nt:,} | {size}^2 | {full[0]:.1f} [{full[1]:.1f}] | {with_g[0]:.1f} [{with_g[1]:.1f}] | "
+                     f"{bare[0]:.1f} [{bare[1]:.1f}] | {vtk[0]:.1f} [{vtk[1]:.1f}] | {full[0] / bare[0]:.2f} | "
+                     f"{vtk[0] / full[0]:.2f} | {with_g[0] / bare[0]:.2f} | {vtk[0] / with_g[0]:.2f} | "
                      f"{stats['triangles_drawn']:,} |")
     t = rows[0][5]["timings_ms"]
     lines += ["", "Split of the last 512^2 full frame (ms): " +

@@ -185,6 +185,17 @@ def test_equal_depth_first_drawn_wins_and_nearer_wins():
     assert np.all(render(make_scene(same)).gbuffer["object_id"][24, 27:37] == 1)
 
 
+def test_colour_only_render_skips_the_gbuffer_and_keeps_the_colour():
+    from impl.mesh.generators import torus
+    m = torus()
+    obj = make_object(m.positions, m.indices, normals=m.normals, position=(0, 0, 3), shading="gouraud")
+    light = [Light("directional", np.ones(3), np.ones(3), None, np.array([0.0, -1.0, 1.0]) / math.sqrt(2))]
+    for ssaa in (1, 3):
+        full = render(make_scene([obj], lights=light), ssaa=ssaa)
+        bare = render(make_scene([obj], lights=light), ssaa=ssaa, gbuffer=False)
+        assert bare.gbuffer == {} and np.array_equal(full.color, bare.color)
+
+
 def test_two_renders_are_bit_identical():
     verts, tris = _fan(40)
     lights = [Light("point", np.ones(3), np.ones(3), np.array([1.0, 1.0, 0.0]), None,

@@ -32,7 +32,7 @@ def raster_direct(clip, tris, width, height, cull=0, n_ss=1, scissor=None, direc
     drawn, _ = rasterize(clip, tris, np.arange(len(tris), dtype=np.int64), np.zeros(len(tris), np.int32),
                          obj_int, obj_f, np.zeros((len(clip), 2)), texels, info, directx, n_ss, sc,
                          depth, tri, b1, b2, False, np.zeros(0, np.int64), np.zeros(0, np.int32),
-                         np.zeros(0), np.zeros(0))
+                         np.zeros(0), np.zeros(0), np.zeros(len(tris), np.uint8), np.zeros(len(clip), np.uint8))
     return depth, tri, b1, b2, drawn
 
 
@@ -84,6 +84,25 @@ def test_cull_sign_clockwise_on_screen_is_front():
     assert not (raster_direct(cw, [[0, 2, 1]], 64, 48, cull=1)[1] >= 0).any()
     assert (raster_direct(cw, [[0, 2, 1]], 64, 48, cull=2)[1] >= 0).any()
     assert not (raster_direct(cw, [[0, 1, 2]], 64, 48, cull=2)[1] >= 0).any()
+
+
+def test_drawn_triangles_and_their_vertices_are_marked_for_lighting():
+    # front, back (culled) and off-screen triangles: only the front one and its vertices are marked
+    pts = [[10, 10], [30, 10], [10, 30], [40, 40], [50, 40], [40, 45], [100, 10], [120, 10], [100, 30]]
+    clip = screen_to_clip(pts, 64, 48)
+    tris = np.array([[0, 1, 2], [3, 5, 4], [6, 7, 8]], np.int32)
+    obj_int = np.zeros((1, OBJ_INT_COLUMNS), np.int64)
+    obj_int[0, O_CULL], obj_int[0, O_TEX] = 1, -1
+    obj_f = np.zeros((1, OBJ_FLOAT_COLUMNS))
+    obj_f[0, O_OPACITY] = 1.0
+    texels, info = pack_textures([])
+    tri_used, vert_used = np.zeros(3, np.uint8), np.zeros(9, np.uint8)
+    drawn, _ = rasterize(clip, tris, np.arange(3, dtype=np.int64), np.zeros(3, np.int32), obj_int, obj_f,
+                         np.zeros((9, 2)), texels, info, False, 1, np.array([0, 0, 64, 48], np.int64),
+                         np.full((48, 64), np.inf), np.full((48, 64), -1, np.int32), np.zeros((48, 64)),
+                         np.zeros((48, 64)), False, np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0),
+                         np.zeros(0), tri_used, vert_used)
+    assert drawn == 1 and list(tri_used) == [1, 0, 0] and list(vert_used) == [1, 1, 1] + [0] * 6
 
 
 def test_scissor_limits_the_written_pixels():
