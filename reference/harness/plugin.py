@@ -345,6 +345,11 @@ class Harness:
                 timings[k] = timings.get(k, 0.0) + v
         deselected = max([self.deselected] + [part.get("deselected", 0) for part in parts])
         failed = self._emptiness(records, session.exitstatus, deselected)
+        for status, what in (("missing", "render the missing goldens"), ("stale", "re-render the stale goldens "
+                                                                        "(after checking the change was intended)")):
+            names = sorted({r["scene"] for r in records if r["status"] == status})
+            if names:
+                self.notes.append(f"To {what}: python -m reference render {' '.join(names)}")
         timings["numeric tests (sum of durations)"] = sum(t["duration"] for t in self.tests.values())
         timings["session wall"] = time.perf_counter() - self.t_start
         info = {"finished": time.strftime("%Y-%m-%d %H:%M:%S"), "workers": max(self.workers, 1),
