@@ -350,7 +350,7 @@ class Harness:
             names = sorted({r["scene"] for r in records if r["status"] == status})
             if names:
                 self.notes.append(f"To {what}: python -m reference render {' '.join(names)}")
-        timings["numeric tests (sum of durations)"] = sum(t["duration"] for t in self.tests.values())
+        timings["numeric and other tests (sum of durations)"] = sum(t["duration"] for t in self.tests.values())
         timings["session wall"] = time.perf_counter() - self.t_start
         info = {"finished": time.strftime("%Y-%m-%d %H:%M:%S"), "workers": max(self.workers, 1),
                 "timings": timings, "notes": self.notes,
