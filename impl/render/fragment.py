@@ -15,7 +15,7 @@ from numba import njit
 
 from impl.render.raster import (O_DIFFUSE, O_HAS_UV, O_MIRRORED, O_OPACITY, O_SHADING,
                                 O_SHININESS, O_SPECULAR, O_TEX)
-from impl.render.shading import F_CLAMP, F_FOG, F_FOG_MODE, fog_at, lighting
+from impl.render.shading import F_BACKGROUND, F_CLAMP, F_FOG, F_FOG_MODE, fog_at, lighting
 from impl.render.texture import sample_rgba
 
 FLAT, GOURAUD, PHONG = 0, 1, 2
@@ -29,8 +29,8 @@ def shade_fragments(dense, frag_sample, frag_tri, frag_b1, frag_b2, blend, color
                     tri_offset, g_depth, g_object_id, g_triangle_id, g_normal, g_geo, g_uv, g_albedo):
     """Shade fragment k (triangle ``frag_tri[k]``, barycentrics (1 - b1 - b2, b1, b2)) into
     ``color[s]``, s = ``frag_sample[k]`` (or s = k when ``dense``: the fragment arrays are then
-    the flattened sample buffers and samples with triangle -1 are skipped); blend (over what is
-    there) when ``blend``. With ``want_g`` also write the G-buffer at s: camera z from ``depth``,
+    the flattened sample buffers, and samples with triangle -1 get the background colour and
+    the background G-buffer values); blend (over what is there) when ``blend``. With ``want_g`` also write the G-buffer at s: camera z from ``depth``,
     (object id ``obj_ids[object]``, triangle id - ``tri_offset[object]``), shading normal,
     geometric normal, uv and albedo."""
     rgba = np.ones(4)
@@ -40,6 +40,19 @@ def shade_fragments(dense, frag_sample, frag_tri, frag_b1, frag_b2, blend, color
     for k in range(frag_tri.shape[0]):
         t = frag_tri[k]
         if t < 0:
+            if dense:
+                for c in range(3):
+                    color[k, c] = frame[F_BACKGROUND + c]
+                if want_g:
+                    g_depth[k] = np.inf
+                    g_object_id[k] = 0
+                    g_triangle_id[k] = -1
+                    for c in range(3):
+                        g_normal[k, c] = 0.0
+                        g_geo[k, c] = 0.0
+                        g_albedo[k, c] = 0.0
+                    g_uv[k, 0] = 0.0
+                    g_uv[k, 1] = 0.0
             continue
         s = k if dense else frag_sample[k]
         obj = tri_obj[t]
@@ -103,5 +116,6 @@ def shade_fragments(dense, frag_sample, frag_tri, frag_b1, frag_b2, blend, color
             fx, fy, fz = positions[ic, 0] - px0, positions[ic, 1] - py0, positions[ic, 2] - pz0
             gx, gy, gz = ey * fz - ez * fy, ez * fx - ex * fz, ex * fy - ey * fx
             glen = math.sqrt(gx * gx + gy * gy + gz * gz)
-            if glen > 0.0:
-                g_geo[s, 0], g_geo[s, 1], g_geo[s, 2] = gx / glen, gy / glen, gz / glen
+            if not glen > 0.0:
+                glen = np.inf
+            g_geo[s, 0], g_geo[s, 1], g_geo[s, 2] = gx / glen, gy / glen, gz / glen

@@ -22,6 +22,7 @@ from impl.render.texture import pack_textures
 from impl.render.transform import model_to_world
 
 MAX_SSAA = 8
+MAX_SAMPLES = 1 << 27   # ~134 M samples (about 4 GB of sample buffers)
 
 
 @dataclass
@@ -209,12 +210,11 @@ def _shade(frame, lit, frags, color, blend, gbuf=None, dense_buf=None):
 class _GBuffer:
     """Flat per-sample G-buffer arrays written by the fragment kernel (contract E)."""
 
-    def __init__(self, n):
-        self.depth = np.full(n, np.inf, np.float32)
-        self.object_id = np.zeros(n, np.int32)
-        self.triangle_id = np.full(n, -1, np.int32)
-        self.normal, self.geo_normal = np.zeros((n, 3), np.float32), np.zeros((n, 3), np.float32)
-        self.uv, self.albedo = np.zeros((n, 2), np.float32), np.zeros((n, 3), np.float32)
+    def __init__(self, n):  # every sample is written by a dense pass of the kernel
+        self.depth = np.empty(n, np.float32)
+        self.object_id, self.triangle_id = np.empty(n, np.int32), np.empty(n, np.int32)
+        self.normal, self.geo_normal = np.empty((n, 3), np.float32), np.empty((n, 3), np.float32)
+        self.uv, self.albedo = np.empty((n, 2), np.float32), np.empty((n, 3), np.float32)
 
     def as_dict(self, height, width):
         return {"depth": self.depth.reshape(height, width),
@@ -265,6 +265,10 @@ def render(scene, *, ssaa: int | None = None, objects=None, gbuffer: bool = True
     if not (isinstance(n_ss, (int, np.integer)) and 1 <= n_ss <= MAX_SSAA):
         raise ValueError(f"render: expected ssaa an integer in 1..{MAX_SSAA}, got {n_ss!r}")
     width, height = scene.image.width, scene.image.height
+    if width * height * n_ss * n_ss > MAX_SAMPLES:
+        raise ValueError(f"render: expected at most {MAX_SAMPLES} samples (width x height x ssaa^2), got "
+                         f"{width} x {height} x {n_ss}^2 = {width * height * n_ss * n_ss}; lower ssaa or the "
+                         f"resolution")
     order = _select(scene, objects, stats)
 
     eye, basis = camera_basis(scene.camera)
@@ -293,8 +297,7 @@ def render(scene, *, ssaa: int | None = None, objects=None, gbuffer: bool = True
     t2 = time.perf_counter()
     lights, consts = pack_lights(scene.lights), pack_frame(scene, eye, basis[2])
     lit = _vertex_and_face_lighting(frame, lights, consts) + (lights, consts)
-    color = np.empty((hn * wn, 3), np.float32)   # linear colour of every sample
-    color[:] = scene.image.background
+    color = np.empty((hn * wn, 3), np.float32)   # every sample: written by the dense pass
     g = _GBuffer(height * width) if gbuffer else None
     _shade(frame, lit, None, color, False, g if n_ss == 1 else None, dense_buf=buf)
     if frags is not None:
@@ -309,7 +312,7 @@ def render(scene, *, ssaa: int | None = None, objects=None, gbuffer: bool = True
     if n_ss != 1 and gbuffer:  # the G-buffer at pixel centres (its colour is discarded)
         buf = _Buffers(height, width)
         _raster(frame, frame.opaque, buf, 1, width, height, directx)
-        _shade(frame, lit, None, np.zeros((height * width, 3), np.float32), False, g, dense_buf=buf)
+        _shade(frame, lit, None, np.empty((height * width, 3), np.float32), False, g, dense_buf=buf)
     g_dict = g.as_dict(height, width) if gbuffer else {}
     t5 = time.perf_counter()
     stats.update(objects_submitted=len(order), triangles_submitted=int(len(frame.tris)),

@@ -27,10 +27,10 @@ ATTENUATION_MODELS = {"none": 0, "linear": 1, "inverse_square": 2}
 LIGHT_COLUMNS = 18
 # frame vector: eye(3) forward(3) ambient(3) fog colour(3) fog d_min, d_max, fog mode
 # (0 off, 1 radial, 2 depth), specular model (0 blinn, 1 phong), ambient/diffuse/specular term
-# switches, clamp
+# switches, clamp, background colour(3)
 F_EYE, F_FWD, F_AMB, F_FOG, F_FOG_MIN, F_FOG_MAX, F_FOG_MODE = 0, 3, 6, 9, 12, 13, 14
-F_SPEC_MODEL, F_AMB_ON, F_DIFF_ON, F_SPEC_ON, F_CLAMP = 15, 16, 17, 18, 19
-FRAME_SIZE = 20
+F_SPEC_MODEL, F_AMB_ON, F_DIFF_ON, F_SPEC_ON, F_CLAMP, F_BACKGROUND = 15, 16, 17, 18, 19, 20
+FRAME_SIZE = 23
 
 
 def clamp_color(color) -> np.ndarray:
@@ -78,6 +78,7 @@ def pack_frame(scene, eye, forward) -> np.ndarray:
     f[F_SPEC_MODEL] = 0 if lit.specular_model == "blinn" else 1
     f[F_AMB_ON], f[F_DIFF_ON], f[F_SPEC_ON] = lit.ambient_term, lit.diffuse_term, lit.specular_term
     f[F_CLAMP] = lit.clamp
+    f[F_BACKGROUND:F_BACKGROUND + 3] = scene.image.background
     return f
 
 

@@ -297,6 +297,8 @@ def test_object_selection_and_ids_are_fixture_ids():
         render(make_scene(objs), objects=[5])
     with pytest.raises(ValueError, match="ssaa"):
         render(make_scene(objs), ssaa=0)
+    with pytest.raises(ValueError, match="lower ssaa"):
+        render(make_scene(objs, width=4096, height=4096), ssaa=8)
 
 
 def test_visibility_hook_is_called_when_the_scene_asks(monkeypatch):
