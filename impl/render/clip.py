@@ -7,6 +7,8 @@ z = f), so they clip identically and differ only in the stored z/w.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -42,6 +44,27 @@ def outcodes(clip: np.ndarray, style: str = "opengl") -> np.ndarray:
     code = ((x < -w) * LEFT | (x > w) * RIGHT | (y < -w) * BOTTOM | (y > w) * TOP
             | (near_dist < 0) * NEAR | (z > w) * FAR).astype(np.int32)
     return np.where(np.all(np.isfinite(clip), axis=-1), code, np.int32(63)).astype(np.int32)
+
+
+@njit(cache=True, error_model="numpy")
+def outcode(x, y, z, w, directx):
+    """Eq. 15.3 outcode of one clip-space point (the compiled twin of ``outcodes``)."""
+    if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z) and math.isfinite(w)):
+        return 63
+    code = 0
+    if x < -w:
+        code |= LEFT
+    if x > w:
+        code |= RIGHT
+    if y < -w:
+        code |= BOTTOM
+    if y > w:
+        code |= TOP
+    if (z < 0.0) if directx else (z < -w):
+        code |= NEAR
+    if z > w:
+        code |= FAR
+    return code
 
 
 @njit(cache=True, error_model="numpy")

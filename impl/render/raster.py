@@ -22,7 +22,7 @@ import math
 import numpy as np
 from numba import njit
 
-from impl.render.clip import clip_homogeneous
+from impl.render.clip import clip_homogeneous, outcode
 from impl.render.texture import sample_rgba
 
 # columns of the per-object integer table
@@ -65,27 +65,6 @@ def fragment_alpha(obj, b0, b1, b2, ia, ib, ic, obj_int, obj_f, uvs, texels, tex
         sample_rgba(texels, tex_info, tex, u, v, rgba)
         alpha *= rgba[3]
     return alpha
-
-
-@njit(cache=True, error_model="numpy")
-def outcode(x, y, z, w, directx):
-    """Eq. 15.3 bits (LEFT 1, RIGHT 2, BOTTOM 4, TOP 8, NEAR 16, FAR 32); 63 if not finite."""
-    if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z) and math.isfinite(w)):
-        return 63
-    code = 0
-    if x < -w:
-        code |= 1
-    if x > w:
-        code |= 2
-    if y < -w:
-        code |= 4
-    if y > w:
-        code |= 8
-    if (z < 0.0) if directx else (z < -w):
-        code |= 16
-    if z > w:
-        code |= 32
-    return code
 
 
 @njit(cache=True, error_model="numpy")

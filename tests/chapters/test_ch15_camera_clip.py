@@ -12,7 +12,7 @@ from hypothesis import given, settings, strategies as st
 from impl.render.camera import (camera_basis, fov_from_zoom, pixel_aspect, view_matrix, zoom_from_fov,
                                 zoom_xy)
 from impl.render.clip import (FAR, LEFT, NEAR, RIGHT, TOP, BOTTOM, clip_matrix, clip_polygon,
-                              clip_triangle, outcodes)
+                              clip_triangle, outcode, outcodes)
 from impl.render.cull import is_backfacing_3d, keep_screen, screen_signed_area
 from impl.render.screen import clip_to_screen
 from impl.scene.model import Camera
@@ -103,6 +103,11 @@ def test_outcodes():
     assert outcodes(np.array([np.nan, 0, 0, 1.0])) == 63
     assert list(outcodes(cam @ clip_matrix(1.0, 1.0, 1.0, 10.0, "directx"), "directx")[:7]) == \
         [0, LEFT, RIGHT, BOTTOM, TOP, NEAR, FAR]
+    # the compiled per-point outcode of the rasteriser agrees with the batched one
+    pts = np.random.default_rng(2).normal(0, 2, (200, 4))
+    pts[::17, 1] = np.nan
+    for style in ("opengl", "directx"):
+        assert [outcode(*p, style == "directx") for p in pts] == list(outcodes(pts, style))
 
 
 def test_screen_mapping_eq_15_6():
