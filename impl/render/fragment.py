@@ -30,7 +30,8 @@ def shade_fragments(dense, frag_sample, frag_tri, frag_b1, frag_b2, blend, color
     """Shade fragment k (triangle ``frag_tri[k]``, barycentrics (1 - b1 - b2, b1, b2)) into
     ``color[s]``, s = ``frag_sample[k]`` (or s = k when ``dense``: the fragment arrays are then
     the flattened sample buffers, and samples with triangle -1 get the background colour and
-    the background G-buffer values); blend (over what is there) when ``blend``. With ``want_g`` also write the G-buffer at s: camera z from ``depth``,
+    the background G-buffer values); blend (over what is there) when ``blend``. With ``want_g``
+    also write the G-buffer at s: camera z from ``depth``,
     (object id ``obj_ids[object]``, triangle id - ``tri_offset[object]``), shading normal,
     geometric normal, uv and albedo."""
     rgba = np.ones(4)
@@ -59,23 +60,29 @@ def shade_fragments(dense, frag_sample, frag_tri, frag_b1, frag_b2, blend, color
         b1, b2 = frag_b1[k], frag_b2[k]
         b0 = 1.0 - b1 - b2
         ia, ib, ic = tris[t, 0], tris[t, 1], tris[t, 2]
-        px0, py0, pz0 = positions[ia, 0], positions[ia, 1], positions[ia, 2]
-        px = b0 * px0 + b1 * positions[ib, 0] + b2 * positions[ic, 0]
-        py = b0 * py0 + b1 * positions[ib, 1] + b2 * positions[ic, 1]
-        pz = b0 * pz0 + b1 * positions[ib, 2] + b2 * positions[ic, 2]
-        if obj_int[obj, O_HAS_UV] != 0:
-            u = b0 * uvs[ia, 0] + b1 * uvs[ib, 0] + b2 * uvs[ic, 0]
-            v = b0 * uvs[ia, 1] + b1 * uvs[ib, 1] + b2 * uvs[ic, 1]
-        elif obj_int[obj, O_MIRRORED] != 0:  # barycentrics of the listed (unreversed) order
-            u, v = b2, b1
-        else:
-            u, v = b1, b2
+        mode = obj_int[obj, O_SHADING]
         tex = obj_int[obj, O_TEX]
+        # only what this fragment needs is gathered (Gouraud without texture or G-buffer needs
+        # neither the position nor the uv)
+        px0 = py0 = pz0 = px = py = pz = 0.0
+        if mode != GOURAUD or want_g:
+            px0, py0, pz0 = positions[ia, 0], positions[ia, 1], positions[ia, 2]
+            px = b0 * px0 + b1 * positions[ib, 0] + b2 * positions[ic, 0]
+            py = b0 * py0 + b1 * positions[ib, 1] + b2 * positions[ic, 1]
+            pz = b0 * pz0 + b1 * positions[ib, 2] + b2 * positions[ic, 2]
+        u = v = 0.0
+        if tex >= 0 or want_g:
+            if obj_int[obj, O_HAS_UV] != 0:
+                u = b0 * uvs[ia, 0] + b1 * uvs[ib, 0] + b2 * uvs[ic, 0]
+                v = b0 * uvs[ia, 1] + b1 * uvs[ib, 1] + b2 * uvs[ic, 1]
+            elif obj_int[obj, O_MIRRORED] != 0:  # barycentrics of the listed (unreversed) order
+                u, v = b2, b1
+            else:
+                u, v = b1, b2
         alpha = obj_f[obj, O_OPACITY]
         if tex >= 0:
             sample_rgba(texels, tex_info, tex, u, v, rgba)
             alpha *= rgba[3]
-        mode = obj_int[obj, O_SHADING]
         nx = ny = nz = 0.0
         if mode == PHONG or want_g:
             nx = b0 * normals[ia, 0] + b1 * normals[ib, 0] + b2 * normals[ic, 0]

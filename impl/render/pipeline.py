@@ -102,7 +102,7 @@ def pack_frame_geometry(scene, order, view_clip) -> Frame:
         parts["nrm"].append(nrm)
         parts["uv"].append(uv)
         parts["clip"].append(clip)
-        parts["tris"].append(idx + nv)
+        parts["tris"].append(idx + nv if nv else idx)
         parts["tri_obj"].append(np.full(len(idx), o, np.int32))
         tri_offset[o] = nf
         vert_range[o] = nv, nv + len(pos)
@@ -236,21 +236,20 @@ def _vertex_and_face_lighting(frame, lights, consts):
     for o, mode in enumerate(frame.obj_int[:, O_SHADING]):
         gls = frame.obj_f[o, O_SHININESS]
         if mode == SHADING_MODES["gouraud"]:
-            if len(vert[2]) != nv:
-                vert = [np.zeros((nv, 3)), np.zeros((nv, 3)), np.zeros(nv)]
+            if len(vert[2]) != nv:  # unlit vertices are never read (no drawn triangle uses them)
+                vert = [np.empty((nv, 3)), np.empty((nv, 3)), np.empty(nv)]
             v0, v1 = frame.vert_range[o]
-            d, s, f = shade_points(frame.positions[v0:v1], frame.normals[v0:v1], gls, lights, consts,
-                                   frame.vert_used[v0:v1])
-            vert[0][v0:v1], vert[1][v0:v1], vert[2][v0:v1] = d, s, f
+            shade_points(frame.positions[v0:v1], frame.normals[v0:v1], gls, lights, consts,
+                         frame.vert_used[v0:v1], out=(vert[0][v0:v1], vert[1][v0:v1], vert[2][v0:v1]))
         elif mode == SHADING_MODES["flat"]:
             if len(face[0]) != nf:
-                face = [np.zeros((nf, 3)), np.zeros((nf, 3))]
+                face = [np.empty((nf, 3)), np.empty((nf, 3))]
             t0 = frame.tri_offset[o]
             t1 = frame.tri_offset[o + 1] if o + 1 < len(frame.tri_offset) else nf
             tris = frame.tris[t0:t1]
-            d, s, _ = shade_points(frame.positions[tris].mean(axis=1), face_normals(frame.positions, tris),
-                                   gls, lights, consts, frame.tri_used[t0:t1])
-            face[0][t0:t1], face[1][t0:t1] = d, s
+            shade_points(frame.positions[tris].mean(axis=1), face_normals(frame.positions, tris), gls,
+                         lights, consts, frame.tri_used[t0:t1],
+                         out=(face[0][t0:t1], face[1][t0:t1], np.empty(t1 - t0)))
     return face[0], face[1], vert[0], vert[1], vert[2]
 
 
