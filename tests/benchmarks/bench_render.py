@@ -180,7 +180,7 @@ def write_report(rows, cold, warm, load):
                      f"{vtk[0] / full[0]:.2f} | {with_g[0] / bare[0]:.2f} | {vtk[0] / with_g[0]:.2f} | "
                      f"{stats['triangles_drawn']:,} |")
     t = rows[0][5]["timings_ms"]
-    lines += ["", "Split of the last 512^2 full frame (ms): " +
+    lines += ["", "Split of one 512^2 frame with the G-buffer (`render(scene).stats[\"timings_ms\"]`, ms): " +
               ", ".join(f"{k} {v:.1f}" for k, v in t.items() if k != "total"), "",
               "Targets: VTK/full >= 4, full/bare <= 2.", "",
               "Cold start, first render of `ch15_teapot_gouraud` in a fresh process (s):", "",
