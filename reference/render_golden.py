@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import platform
 import time
+from pathlib import Path
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -53,13 +54,22 @@ def preview(rendered: Rendered) -> np.ndarray:
     return linear_to_srgb8(row)
 
 
+def _repo_relative(path) -> str:
+    """The fixture's path relative to the repository (meta.json must not depend on the checkout)."""
+    path = Path(path).resolve()
+    try:
+        return path.relative_to(goldens.REPO_ROOT).as_posix()
+    except ValueError:
+        return path.name
+
+
 def meta_for(scene, rendered: Rendered, command: str) -> dict:
     import drjit
     mi = mitsuba()
     ssaa = scene.image.ssaa
     meta = {
         "scene": scene.name,
-        "scene_path": str(scene.path),
+        "scene_path": _repo_relative(scene.path),
         "scene_sha256": scene.sha256,
         "scene_content_sha256": goldens.scene_content_sha256(scene),
         "mitsuba_version": mi.__version__,
