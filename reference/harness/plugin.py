@@ -14,6 +14,9 @@ Registered by ``tests/conftest.py`` (``pytest_plugins = ["reference.harness.plug
   found no fixture, or whose golden tests produced no comparison record, fails. Deselecting
   every golden test on purpose (``-k``, or running only ``tests/chapters``) does not fail; the
   terminal summary says that nothing was compared.
+* Render statistics (contract E ``stats``, with ``stats["visibility"]`` of a ``[visibility]``
+  fixture) are kept per scene (``scenes[NAME]["render"]`` of results.json) and shown on the
+  scene page and, as the culled share, on the index.
 * xdist: every worker writes ``<report dir>/.parts/<worker>-<id>.json``; the controller merges
   them into ONE report at session end.
 """
@@ -223,7 +226,7 @@ class Harness:
         facts = self.scene_facts.setdefault(name, {
             "fixture": rel, "fixture_text": item.text, "chapter": record["chapter"],
             "description": item.raw.get("scene", {}).get("description", ""),
-            "disabled": item.disabled, "golden_meta": None, "sha256": ""})
+            "disabled": item.disabled, "golden_meta": None, "sha256": "", "render": None})
         try:
             if item.setup_error is not None:
                 raise item.setup_error
@@ -241,6 +244,7 @@ class Harness:
                 raise GoldenFailure(record["message"])
             impl, dt = self.render(scene)
             record["timings"]["render"] = dt
+            facts["render"] = report.render_facts(getattr(impl, "stats", {}), scene)
             t = time.perf_counter()
             spp, dof = pbr_sampling(golden.meta)
             comp = compare_pass(pass_name, policy, impl, golden, ssaa=scene.image.ssaa,
@@ -338,8 +342,9 @@ class Harness:
         timings = {k: 0.0 for k in self.timings}
         for part in parts:
             records += part["records"]
-            for name, facts in part["scenes"].items():
-                if not scenes.get(name, {}).get("sha256"):
+            for name, facts in part["scenes"].items():   # prefer the facts of a worker that rendered
+                have = scenes.get(name, {})
+                if not have.get("sha256") or (not have.get("render") and facts.get("render")):
                     scenes[name] = facts
             for k, v in part["timings"].items():
                 timings[k] = timings.get(k, 0.0) + v

@@ -1,9 +1,11 @@
 """The HTML reports of the golden harness (Jinja2, autoescaped, offline, no network assets).
 
 ``reports/index.html``     every scene x pass: status, gates with threshold and headroom,
-                           the shared metrics, thumbnails; failures-only filter, sortable columns
+                           the shared metrics, culling (``[visibility]`` scenes), thumbnails;
+                           failures-only filter, sortable columns
 ``reports/scenes/N.html``  per scene: impl | golden | flicker | signed diff | SSIM | FLIP | pass maps,
-                           gates and every metric, golden provenance, the fixture text
+                           gates and every metric, rendering / culling statistics, golden
+                           provenance, the fixture text
 ``reports/chapters.html``  the numerical suites (tests/chapters/test_chNN_*) per chapter
 ``reports/results.json``   every record with every metric, for tools
 """
@@ -70,6 +72,8 @@ def json_safe(value):
         return {str(k): json_safe(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
         return [json_safe(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return json_safe(value.tolist())
     if isinstance(value, (np.floating, float)):
         v = float(value)
         return v if math.isfinite(v) else ("nan" if math.isnan(v) else ("inf" if v > 0 else "-inf"))
@@ -99,6 +103,49 @@ def _fmt(v, digits: int = 6):
     return str(v)
 
 
+def _stat(v) -> str:
+    """One statistic as compact text: lists comma-separated (rooms: "bedroom1, hallway"),
+    nested lists in parentheses (rectangles), dicts as "key: value; ..."."""
+    if isinstance(v, dict):
+        return "; ".join(f"{k}: {_stat(x)}" for k, x in v.items()) or "none"
+    if isinstance(v, (list, tuple)):
+        if not v:
+            return "none"
+        return ", ".join(f"({_stat(x)})" if isinstance(x, (list, tuple)) else _stat(x) for x in v)
+    return _fmt(v, 4)
+
+
+def render_facts(stats: dict, scene) -> dict:
+    """What the report keeps of one impl render: its ``stats`` (contract E: objects and
+    triangles submitted, triangles drawn, ``timings_ms`` and, for a ``[visibility]`` fixture,
+    ``visibility`` = the statistics of ``impl.visibility.select_objects``, chapter 16) plus the
+    fixture's totals ``objects_total`` / ``triangles_total``; JSON-safe."""
+    objects = getattr(scene, "objects", None)
+    facts = dict(stats or {})
+    if objects is not None:
+        facts["objects_total"] = len(objects)
+        facts["triangles_total"] = int(sum(len(o.indices) for o in objects))
+    return json_safe(facts)
+
+
+def culling_badge(render: dict | None) -> dict | None:
+    """The index's culling cell of a scene whose render used ``[visibility]`` (else None):
+    text "culled C/N objects", a tooltip with the method and triangle counts, and the culled
+    share for sorting."""
+    vis = (render or {}).get("visibility")
+    if not isinstance(vis, dict):
+        return None
+    total = vis.get("objects_total", render.get("objects_total"))
+    chosen = vis.get("objects_selected", render.get("objects_submitted"))
+    if not isinstance(total, int) or not isinstance(chosen, int):
+        return {"text": f"{vis.get('method', '?')}: no counts", "title": "", "fraction": None}
+    tris = (f", {vis['triangles_selected']} of {vis['triangles_total']} triangles"
+            if "triangles_selected" in vis and "triangles_total" in vis else "")
+    return {"text": f"culled {total - chosen}/{total} objects",
+            "title": f"{vis.get('method', '?')}: {chosen} of {total} objects submitted{tris}",
+            "fraction": (total - chosen) / total if total else 0.0}
+
+
 def _sortval(v):
     if isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool):
         v = float(v)
@@ -112,6 +159,7 @@ def _env():
                              autoescape=True)
     env.filters["fmt"] = _fmt
     env.filters["sortval"] = _sortval
+    env.filters["stat"] = _stat
     return env
 
 
@@ -182,7 +230,7 @@ def write_report(out_dir: Path, records: list[dict], tests: list[dict], session:
                  "chapter": facts.get("chapter", recs[0].get("chapter", "")),
                  "fixture": facts.get("fixture", ""), "fixture_text": facts.get("fixture_text", ""),
                  "golden_meta": facts.get("golden_meta") or {}, "sha256": facts.get("sha256", ""),
-                 "disabled": facts.get("disabled", [])}
+                 "disabled": facts.get("disabled", []), "render": facts.get("render")}
         html = scene_tpl.render(common | {"root": "../"}, scene=scene, records=recs,
                                 gradients=gradients, classes=images.GBUFFER_CLASSES)
         (out_dir / "scenes" / f"{name}.html").write_text(html, encoding="utf-8")
@@ -191,7 +239,8 @@ def write_report(out_dir: Path, records: list[dict], tests: list[dict], session:
     session = dict(session, timings=timings)
     (out_dir / "index.html").write_text(env.get_template("index.html").render(
         common, records=records, counts=counts, statuses=STATUSES, session=session,
-        screenshot=screenshot), encoding="utf-8")
+        screenshot=screenshot, culling={name: culling_badge(facts.get("render"))
+                                        for name, facts in scenes.items()}), encoding="utf-8")
 
     groups = group_tests(tests)
     totals = {"total": len(tests), "passed": sum(g["passed"] for g in groups),

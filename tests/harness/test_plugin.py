@@ -2,7 +2,8 @@
 stale, error), the empty-session rule, one render per scene, the chapters page, and the
 xdist merge into one report. The scene loader and renderer are small fakes (ini options
 ``harness_scene_loader`` / ``harness_renderer``) so these tests do not depend on impl; the
-goldens are real contract-F folders written by ``reference.goldens``."""
+goldens are real contract-F folders written by ``reference.goldens``. A fixture's ``[fake]``
+table sets the picture, its objects' triangle counts and the render statistics."""
 import hashlib
 import json
 import textwrap
@@ -33,9 +34,12 @@ FAKES = textwrap.dedent('''
     def load_scene(path, root=None):
         data = Path(path).read_bytes()
         raw = tomllib.loads(data.decode())
+        fake = raw.get("fake", {})
+        objects = tuple(SimpleNamespace(indices=np.zeros((n, 3), np.int32))
+                        for n in fake.get("triangles", []))
         return SimpleNamespace(name=Path(path).stem, path=Path(path), compare=raw.get("compare", {}),
                                sha256=hashlib.sha256(data).hexdigest(), pbr=raw.get("pbr"),
-                               image=SimpleNamespace(ssaa=1), fake=raw.get("fake", {}))
+                               image=SimpleNamespace(ssaa=1), fake=fake, objects=objects)
 
     def picture(fake, h=24, w=32):
         y, x = np.mgrid[0:h, 0:w]
@@ -54,7 +58,9 @@ FAKES = textwrap.dedent('''
             f.write(scene.name + "\\n")
         if scene.fake.get("raise"):
             raise RuntimeError("renderer exploded")
-        return picture(scene.fake)
+        result = picture(scene.fake)
+        result.stats = scene.fake.get("stats", {})      # [fake.stats]: contract E's stats
+        return result
 ''')
 
 INI = textwrap.dedent("""
@@ -129,6 +135,57 @@ def test_pass_renders_once_per_scene_and_writes_the_report(project):
     assert "<script>x()" not in page and "&lt;script&gt;x()" in page        # autoescaped
     for kind in ("impl", "golden", "diff", "ssim", "flip"):
         assert (pytester.path / "reports" / "img" / "alpha" / f"book-{kind}.png").is_file()
+
+
+VISIBLE = textwrap.dedent("""
+    [fake]
+    triangles = [12, 12, 100]
+    [fake.stats]
+    objects_submitted = 2
+    triangles_submitted = 24
+    triangles_drawn = 20
+    [fake.stats.timings_ms]
+    raster = 1.5
+    [fake.stats.visibility]
+    method = "portals"
+    objects_total = 3
+    objects_selected = 2
+    rooms_rendered = ["bedroom1", "<b>hall</b>"]
+    rooms_untouched = []
+    portals_tested = 4
+""")
+
+
+def test_render_and_visibility_stats_reach_results_json_and_the_pages(project):
+    pytester, fakes = project
+    add_scene(pytester, fakes, "vis", VISIBLE)
+    add_scene(pytester, fakes, "plain", "[fake]\ntriangles = [2]\n[fake.stats]\nobjects_submitted = 1\n")
+    add_scene(pytester, fakes, "nogolden", VISIBLE, golden=None)
+    res = pytester.runpytest_inprocess()
+    res.assert_outcomes(passed=4, failed=2)
+    scenes = results(pytester)["scenes"]
+    assert scenes["vis"]["render"] == {
+        "objects_submitted": 2, "triangles_submitted": 24, "triangles_drawn": 20,
+        "timings_ms": {"raster": 1.5}, "objects_total": 3, "triangles_total": 124,
+        "visibility": {"method": "portals", "objects_total": 3, "objects_selected": 2,
+                       "rooms_rendered": ["bedroom1", "<b>hall</b>"], "rooms_untouched": [],
+                       "portals_tested": 4}}
+    assert scenes["plain"]["render"] == {"objects_submitted": 1, "objects_total": 1, "triangles_total": 2}
+    assert scenes["nogolden"]["render"] is None                   # a missing golden: not rendered
+    page = (pytester.path / "reports" / "scenes" / "vis.html").read_text()
+    section = page[page.index('id="rendering"'):page.index("Golden provenance")]
+    for text in ("2 / 3", "24 / 124", "<td>20</td>".replace("<td>", '<td class="num">'),
+                 "raster 1.5", "Visibility: portals", "<td>rooms_rendered</td><td>bedroom1, &lt;b&gt;hall&lt;/b&gt;</td>",
+                 "<td>rooms_untouched</td><td>none</td>", "<td>portals_tested</td><td>4</td>"):
+        assert text in section, text
+    assert "<b>hall" not in page                                     # autoescaped
+    plain = (pytester.path / "reports" / "scenes" / "plain.html").read_text()
+    assert "1 / 1" in plain and "The fixture has no [visibility] table" in plain
+    missing = (pytester.path / "reports" / "scenes" / "nogolden.html").read_text()
+    assert "impl did not render this scene in this session" in missing
+    index = (pytester.path / "reports" / "index.html").read_text()
+    assert index.count(">culled 1/3 objects</a>") == 2               # vis: gbuffer and book rows
+    assert 'href="scenes/vis.html#rendering" title="portals: 2 of 3 objects submitted"' in index
 
 
 def test_fail_missing_stale_and_error_statuses(project):
@@ -222,10 +279,14 @@ def test_chapters_page_counts_per_chapter(project):
 def test_xdist_workers_merge_into_one_report(project):
     pytester, fakes = project
     for name in ("a", "b", "c", "d"):
-        add_scene(pytester, fakes, name, f"[fake]\nbrightness = {0.3 + 0.1 * 'abcd'.index(name)}\n")
+        add_scene(pytester, fakes, name, f"[fake]\nbrightness = {0.3 + 0.1 * 'abcd'.index(name)}\n"
+                  + VISIBLE.replace("[fake]\n", "") * (name == "c"))
     res = pytester.runpytest_subprocess("-n", "2")
     res.assert_outcomes(passed=8)
     data = results(pytester)
+    assert data["scenes"]["c"]["render"]["visibility"]["rooms_rendered"] == ["bedroom1", "<b>hall</b>"]
+    assert all(data["scenes"][n]["render"] == {"objects_total": 0, "triangles_total": 0} for n in "abd")
+    assert "bedroom1, &lt;b&gt;hall&lt;/b&gt;" in (pytester.path / "reports" / "scenes" / "c.html").read_text()
     assert len(data["comparisons"]) == 8 and data["session"]["workers"] == 2
     assert {r["worker"] for r in data["comparisons"]} == {"gw0", "gw1"}
     assert {(r["scene"], r["pass"]) for r in data["comparisons"]} == {
