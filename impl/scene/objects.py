@@ -49,14 +49,14 @@ class Context:
 def parse_objects(ctx: Context, entries: list[dict]) -> list[Object]:
     """All ``[[objects]]`` entries, arrays expanded, in fixture order (id = index + 1)."""
     objects: list[Object] = []
+    ids: dict[str, int] = {}                       # name -> object id (1-based, arrays expanded)
     for k, table in enumerate(entries):
-        objects.extend(parse_object(ctx, f"objects[{k}]", table, default_name=f"object{len(objects) + 1}"))
-    seen: dict[str, int] = {}
-    for i, obj in enumerate(objects):
-        if obj.name in seen:
-            ctx.ck.fail(f"objects[{i}].name", "a name not used by another object", obj.name,
-                        f"Object {seen[obj.name] + 1} already has this name; pick another one.")
-        seen[obj.name] = i
+        for obj in parse_object(ctx, f"objects[{k}]", table, default_name=f"object{len(objects) + 1}"):
+            if obj.name in ids:
+                ctx.ck.fail(f"objects[{k}].name", "a name not used by another object", obj.name,
+                            f"Object {ids[obj.name]} already has this name; pick another one.")
+            objects.append(obj)
+            ids[obj.name] = len(objects)
     return objects
 
 

@@ -175,6 +175,9 @@ CASES = [
      "objects[0].params", "The generator said"),
     ("duplicate_names", dict(objects=TRI + 'name = "a"\n' + TRI + 'name = "a"\n'), "objects[1].name",
      "Object 1 already has this name"),
+    ("duplicate_name_after_array", dict(objects=TRI + 'name = "a"\narray = { count = [2, 1, 1], spacing = [1, 0, 0] }\n'
+                                        + TRI + 'name = "a[1,0,0]"\n'), "objects[1].name",
+     "Object 2 already has this name"),
     ("array_count_zero", dict(objects=TRI + "array = { count = [0, 1, 1], spacing = [1, 0, 0] }\n"),
      "objects[0].array.count[0]", ">= 1"),
     ("array_no_spacing", dict(objects=TRI + "array = { count = [2, 1, 1] }\n"), "objects[0].array.spacing",
