@@ -111,8 +111,7 @@ def _run(args, **kw):
 
 def test_cli_renders_then_check_passes_and_detects_a_change(tmp_path):
     name = "ch15_sphere_lit"
-    if not (REPO / "tests" / "scenes" / f"{name}.toml").exists():
-        pytest.skip(f"fixture {name} not present")
+    assert (REPO / "tests" / "scenes" / f"{name}.toml").is_file(), f"the CLI test renders tests/scenes/{name}.toml"
     out = _run(["-m", "reference", "render", name, "--root", str(tmp_path)])
     assert out.returncode == 0, out.stderr
     assert f"wrote 1 golden(s) in {tmp_path}" in out.stdout and name in out.stdout

@@ -34,7 +34,7 @@ def test_world_plus_x_appears_on_the_right_and_plus_y_at_the_top():
 
 
 def test_impl_render_agrees_on_the_mirror():
-    render = pytest.importorskip("impl.render").render
+    from impl.render import render
     sc = markers_scene()
     g, _ = passes(sc)
     ours = render(sc).gbuffer["object_id"]
