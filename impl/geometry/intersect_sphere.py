@@ -9,6 +9,7 @@ import numpy as np
 
 from ._arrays import as_float, as_vectors, dot, safe_divide
 from .closest import closest_point_on_aabb
+from .intersect_ray import intersect_ray_sphere
 
 __all__ = [
     "spheres_intersect",
@@ -37,18 +38,12 @@ def intersect_moving_spheres(c1, r1, d1, c2, r2, d2, *, t_max=1.0):
     """
     c1, d1, c2, d2 = (as_vectors(n, v) for n, v in (("c1", c1), ("d1", d1), ("c2", c2), ("d2", d2)))
     r = as_float("r1", r1) + as_float("r2", r2)
-    d = d2 - d1
-    length = np.linalg.norm(d, axis=-1)
-    u = safe_divide(d, length[..., None])
+    # The same equation as the ray-sphere test (13.12): the ray c2 + t·d against the sphere
+    # (c1, r); only touching at the start (|e| = r exactly) is added as a t = 0 contact.
+    t, hit = intersect_ray_sphere(c2, d2 - d1, c1, r, t_max=t_max)
     e = c1 - c2
-    ee = dot(e, e)
-    a = dot(e, u)
-    radicand = a**2 - ee + r**2
-    distance = a - np.sqrt(np.maximum(radicand, 0.0))
-    t = safe_divide(distance, length, fill=np.inf)
-    touching = ee <= r**2
-    hit = touching | ((length > 0) & (radicand >= 0) & (t >= 0) & (t <= t_max))
-    return np.where(touching, 0.0, np.where(hit, t, np.inf)), hit
+    touching = dot(e, e) <= r**2
+    return np.where(touching, 0.0, t), hit | touching
 
 
 def sphere_intersects_aabb(center, radius, box_min, box_max):
