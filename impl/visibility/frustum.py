@@ -17,7 +17,9 @@ from __future__ import annotations
 import numpy as np
 
 from impl.geometry import aabb_corners, classify_sphere_plane
-from impl.render.clip import outcodes   # listing 16.1: the renderer's outcodes (eq. 15.3, fig. 16.2)
+# Listing 16.1 / fig. 16.2: the renderer's outcodes (eq. 15.3) and their bits, one per clip plane,
+# set when the point is outside that plane.
+from impl.render.clip import BOTTOM, FAR, LEFT, NEAR, RIGHT, TOP, outcodes
 
 from .view import View
 
@@ -28,17 +30,12 @@ __all__ = [
     "frustum_planes", "spheres_visible", "frustum_corners",
 ]
 
-# Fig. 16.2: bit per clip plane, set when the point is outside that plane (as impl.render.clip).
-LEFT, RIGHT, BOTTOM, TOP, NEAR, FAR = 0x01, 0x02, 0x04, 0x08, 0x10, 0x20
-
 # Box classifications returned by classify_boxes.
 REJECTED = 0        # AND of the outcodes != 0: wholly outside one plane
 ACCEPTED = 1        # OR of the outcodes == 0: wholly inside, no clipping needed
 CLIPPED = 2         # straddles: some face survives clipping (or the box encloses the frustum)
 CLIPPED_AWAY = 3    # not rejected by outcodes, yet every face is clipped away (fig. 16.1 top right)
 
-# Corner i of a box: x from bit 0, y from bit 1, z from bit 2 (AABB3::corner, 13.20).
-_CORNER_BITS = np.array([[(i >> a) & 1 for a in range(3)] for i in range(8)], bool)
 # The 6 faces of a box as loops of corner indices.
 BOX_FACES = np.array([[0, 2, 6, 4], [1, 3, 7, 5], [0, 1, 5, 4],
                    [2, 3, 7, 6], [0, 1, 3, 2], [4, 5, 7, 6]])
@@ -81,7 +78,7 @@ def frustum_corners(view: View) -> np.ndarray:
     """World-space corners ``(8, 3)`` of the view frustum (corner i: x, y, z from bits 0, 1, 2;
     z bit 0 = near plane)."""
     z_near = 0.0 if view.clip_style == "directx" else -1.0
-    ndc = np.where(_CORNER_BITS, [1.0, 1.0, 1.0], [-1.0, -1.0, z_near])
+    ndc = aabb_corners(np.array([-1.0, -1.0, z_near]), np.ones(3))     # AABB3::corner order (13.20)
     homog = np.concatenate([ndc, np.ones((8, 1))], axis=1) @ np.linalg.inv(view.world_to_clip)
     return homog[:, :3] / homog[:, 3:]
 
