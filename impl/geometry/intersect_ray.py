@@ -6,7 +6,7 @@ import numpy as np
 
 from . import _kernels
 from ._arrays import as_float, as_vectors, dot, safe_divide
-from .batched import CULL_MODES
+from .batched import _cull_code
 
 __all__ = ["NO_INTERSECTION", "intersect_ray_plane", "intersect_ray_sphere", "ray_triangle_intersect"]
 
@@ -64,8 +64,7 @@ def ray_triangle_intersect(ray_org, ray_delta, p0, p1, p2, min_t=1.0, *, cull="b
     ``barycentric=True`` returns ``(t, (gamma, alpha, beta))``, the weights of p0, p1, p2.
     ``cull`` as in :func:`.batched.intersect_rays_triangles` (default: the book's front only).
     """
-    if cull not in CULL_MODES:
-        raise ValueError(f"Expected cull to be one of {sorted(CULL_MODES)}, got {cull!r}.")
+    cull_code = _cull_code(cull)
     values = [as_vectors(n, v) for n, v in (("ray_org", ray_org), ("ray_delta", ray_delta), ("p0", p0), ("p1", p1), ("p2", p2))]
     if any(v.shape != (3,) for v in values):
         raise ValueError(
@@ -73,7 +72,7 @@ def ray_triangle_intersect(ray_org, ray_delta, p0, p1, p2, min_t=1.0, *, cull="b
             "use impl.geometry.intersect_rays_triangles for batches."
         )
     flat = [float(x) for v in values for x in v]
-    t, alpha, beta = _kernels.book_ray_triangle(*flat, float(min_t), CULL_MODES[cull])
+    t, alpha, beta = _kernels.book_ray_triangle(*flat, float(min_t), cull_code)
     if barycentric:
         return t, ((1.0 - alpha - beta) if t < np.inf else 0.0, alpha, beta)
     return t
