@@ -11,6 +11,7 @@ import numpy as np
 from . import _kernels
 from ._arrays import as_vectors
 from .aabb import aabb_contains, transform_aabb
+from .batched import intersect_rays_aabbs
 from .closest import closest_point_on_aabb
 from .intersect_aabb import aabbs_intersect, classify_aabb_plane, intersect_moving_aabb_plane, intersect_moving_aabbs
 from .intersect_sphere import sphere_intersects_aabb
@@ -125,15 +126,11 @@ class AABB3:
         ``(t, normal)``: the entered face's outward normal, ``-delta`` normalised when inside,
         0 on a miss."""
         org, delta = _vector("ray_org", ray_org), _vector("ray_delta", ray_delta)
-        t, axis, sign = _kernels.woo_ray_box(*org.tolist(), *delta.tolist(), *self.min.tolist(), *self.max.tolist())
-        if not return_normal:
-            return t
-        normal = np.zeros(3)
-        if axis >= 0:
-            normal[axis] = sign
-        elif t == 0.0 and np.any(delta != 0):
-            normal = -delta / np.linalg.norm(delta)
-        return t, normal
+        if return_normal:
+            hits = intersect_rays_aabbs(org, delta, self.min, self.max)
+            return float(hits.t), hits.normal
+        t, _, _ = _kernels.woo_ray_box(*org.tolist(), *delta.tolist(), *self.min.tolist(), *self.max.tolist())
+        return t
 
     def classify_plane(self, n, d):
         """+1 if entirely in front of ``p·n = d``, -1 if entirely behind, 0 if straddling."""
