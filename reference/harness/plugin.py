@@ -34,6 +34,8 @@ from pathlib import Path
 
 import pytest
 
+from reference.goldens import scene_content_sha256
+
 from . import options, report
 from .compare import compare_pass
 
@@ -103,9 +105,8 @@ def stale_reason(scene, golden) -> str:
         return (f"the scene's sha256 {scene.sha256[:12]} differs from {golden.path}/meta.json's "
                 f"{str(recorded)[:12]}: the fixture or a mesh/texture it references changed after "
                 f"the golden was rendered")
-    content = getattr(importlib.import_module("reference.goldens"), "scene_content_sha256", None)
-    if content is not None and "scene_content_sha256" in golden.meta:
-        now = content(scene)
+    if "scene_content_sha256" in golden.meta:
+        now = scene_content_sha256(scene)
         if now != golden.meta["scene_content_sha256"]:
             return (f"the fixture is unchanged but loads to different arrays (content sha256 "
                     f"{now[:12]} vs meta.json's {golden.meta['scene_content_sha256'][:12]}): "
