@@ -7,6 +7,7 @@ lie in the plane z = 0 with the front normal [0, 0, -1] (the book's 2D conventio
 
 import numpy as np
 
+from impl.math.vector import normalize
 from ._arrays import as_point_list, dot, pad_to_3d
 from .plane import raw_best_fit_normal
 
@@ -34,11 +35,6 @@ def polygon_signed_area_2d(vertices):
     return 0.5 * np.sum((yn + y) * (xn - x), axis=-1)
 
 
-def _unit(v):
-    length = np.linalg.norm(v, axis=-1, keepdims=True)
-    return np.divide(v, length, out=np.zeros_like(v), where=length > 0)
-
-
 def angle_sum(vertices):
     """Listing 12.4's sum over the vertices of the smaller angle between the two edges
     ``e1 = v[i-1] - v[i]`` and ``e2 = v[i+1] - v[i]`` (``safeAcos`` of the unit dot product).
@@ -47,8 +43,8 @@ def angle_sum(vertices):
     """
     vertices = pad_to_3d(as_point_list("vertices", vertices, minimum=3))
     here = vertices
-    e1 = _unit(np.roll(vertices, 1, axis=-2) - here)
-    e2 = _unit(np.roll(vertices, -1, axis=-2) - here)
+    e1 = normalize(np.roll(vertices, 1, axis=-2) - here)
+    e2 = normalize(np.roll(vertices, -1, axis=-2) - here)
     return np.sum(np.arccos(np.clip(dot(e1, e2), -1.0, 1.0)), axis=-1)
 
 
@@ -99,7 +95,7 @@ def fan_triangles(vertices):
 
 def _angle(a, b):
     """Angle between two vectors (0 if either is zero)."""
-    return float(np.arccos(np.clip(dot(_unit(a), _unit(b)), -1.0, 1.0)))
+    return float(np.arccos(np.clip(dot(normalize(a), normalize(b)), -1.0, 1.0)))
 
 
 def triangulate_max_min_angle(vertices):
