@@ -13,9 +13,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from reference.goldens import GBUFFER_LAYOUT
+
 from .options import NEAR_THRESHOLD_HEADROOM, Policy
 
-GBUFFER_KEYS = ("depth", "normal", "geo_normal", "uv", "object_id", "triangle_id", "albedo")
+GBUFFER_KEYS = tuple(GBUFFER_LAYOUT)        # contract E's keys, as the goldens store them
 
 
 class ComparisonError(ValueError):
@@ -155,16 +157,14 @@ def gbuffer_metrics(test: dict, ref: dict, params: dict) -> tuple[dict, dict]:
              np.asarray(test["triangle_id"])[agree] != np.asarray(ref["triangle_id"])[agree]))
          if n_agree else 0.0}
 
-    def d(key):
-        return np.asarray(test[key], np.float64)[agree], np.asarray(ref[key], np.float64)[agree]
-
-    dt, dr = d("depth")
+    t, r = ({k: np.asarray(gb[k], np.float64)[agree] for k in ("depth", "normal", "geo_normal", "uv", "albedo")}
+            for gb in (test, ref))
     errors = {
-        "depth": np.abs(dt - dr) / np.maximum(np.abs(dr), 1e-30),
-        "normal": _angle_deg(*d("normal")),
-        "geo_normal": _angle_deg(*d("geo_normal")),
-        "uv": np.linalg.norm(d("uv")[0] - d("uv")[1], axis=-1),
-        "albedo": np.max(np.abs(d("albedo")[0] - d("albedo")[1]), axis=-1),
+        "depth": np.abs(t["depth"] - r["depth"]) / np.maximum(np.abs(r["depth"]), 1e-30),
+        "normal": _angle_deg(t["normal"], r["normal"]),
+        "geo_normal": _angle_deg(t["geo_normal"], r["geo_normal"]),
+        "uv": np.linalg.norm(t["uv"] - r["uv"], axis=-1),
+        "albedo": np.max(np.abs(t["albedo"] - r["albedo"]), axis=-1),
     }
     tol = {"depth": params["depth_tolerance"], "normal": params["normal_tolerance_deg"],
            "geo_normal": params["normal_tolerance_deg"], "uv": params["uv_tolerance"],
