@@ -173,7 +173,7 @@ def test_compare_pass_book_status_and_near_threshold():
     assert comp.status == "pass" and not comp.near_threshold
     impl.color = ref + 0.0019            # just under max_abs_error_stable's 2e-3: near threshold
     comp = compare_pass("book", policy, impl, golden, flip=False)
-    assert comp.status == "fail"         # mean_abs_error 1.9e-3 > 1e-3
+    assert comp.status == "fail"         # mean_abs_error 1.9e-3 > its 2e-4 gate
     loose = options.resolve({"book": {"mean_abs_error": 0.002}}, "book")
     comp = compare_pass("book", loose, impl, golden, flip=False)
     assert comp.status == "pass" and comp.near_threshold
