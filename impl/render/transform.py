@@ -19,23 +19,30 @@ def euler_object_to_inertial(heading: float, pitch: float, bank: float) -> np.nd
     return np.asarray(object_to_inertial_matrix(heading, pitch, bank), dtype=np.float64)
 
 
-def quaternion_matrix(q) -> np.ndarray:
-    """Eq. 10.23: ``v @ M`` rotates v by the unit quaternion q = [w, x, y, z] (normalised here)."""
-    q = np.asarray(q, dtype=np.float64)
-    norm = np.linalg.norm(q)
-    if not norm > 0.0:
-        raise ValueError(f"quaternion: expected a non-zero [w, x, y, z], got {q}")
-    return np.asarray(to_matrix(q / norm), dtype=np.float64)
+def object_rotations(objects) -> np.ndarray:
+    """``(N, 3, 3)`` object->world rotations of scene objects: heading-pitch-bank (eq. 10.22) or
+    a quaternion (eq. 10.23, normalised here), the identity when neither is set; one batched call
+    per kind (the visibility structures place thousands of objects at once)."""
+    rotations = np.broadcast_to(np.eye(3), (len(objects), 3, 3)).copy()
+    euler = [k for k, o in enumerate(objects) if o.quaternion is None and o.orientation is not None]
+    quats = [k for k, o in enumerate(objects) if o.quaternion is not None]
+    if euler:
+        hpb = np.radians(np.array([objects[k].orientation for k in euler], dtype=np.float64))
+        rotations[euler] = object_to_inertial_matrix(hpb[:, 0], hpb[:, 1], hpb[:, 2])
+    if quats:
+        q = np.array([objects[k].quaternion for k in quats], dtype=np.float64)
+        norm = np.linalg.norm(q, axis=1, keepdims=True)
+        if not np.all(norm > 0.0):
+            bad = objects[quats[int(np.flatnonzero(~(norm[:, 0] > 0.0))[0])]]
+            raise ValueError(f"object {bad.name!r}: expected a non-zero quaternion [w, x, y, z], got "
+                             f"{bad.quaternion}")
+        rotations[quats] = to_matrix(q / norm)
+    return rotations
 
 
 def object_rotation(obj) -> np.ndarray:
-    """The 3x3 object->world rotation of a scene object (identity when it has no orientation)."""
-    if obj.quaternion is not None:
-        return quaternion_matrix(obj.quaternion)
-    if obj.orientation is not None:
-        h, p, b = np.radians(np.asarray(obj.orientation, dtype=np.float64))
-        return euler_object_to_inertial(h, p, b)
-    return np.eye(3)
+    """The 3x3 object->world rotation of one scene object (see :func:`object_rotations`)."""
+    return object_rotations([obj])[0]
 
 
 @njit(cache=True, error_model="numpy")

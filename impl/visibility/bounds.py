@@ -8,30 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from impl.math.euler import object_to_inertial_matrix
-from impl.math.quaternion import to_matrix
+from impl.render.transform import object_rotation, object_rotations
 
-__all__ = ["object_rotations", "object_rotation", "world_vertices", "object_boxes", "empty_boxes"]
-
-
-def object_rotations(objects) -> np.ndarray:
-    """``(N, 3, 3)`` object->world rotations of scene objects (heading-pitch-bank, eq. 10.22, or a
-    quaternion, eq. 10.23; identity when neither is set), computed in two batched calls."""
-    rotations = np.broadcast_to(np.eye(3), (len(objects), 3, 3)).copy()
-    euler = [k for k, o in enumerate(objects) if o.quaternion is None and o.orientation is not None]
-    quats = [k for k, o in enumerate(objects) if o.quaternion is not None]
-    if euler:
-        hpb = np.radians(np.array([objects[k].orientation for k in euler], float))
-        rotations[euler] = object_to_inertial_matrix(hpb[:, 0], hpb[:, 1], hpb[:, 2])
-    if quats:
-        q = np.array([objects[k].quaternion for k in quats], float)
-        rotations[quats] = to_matrix(q / np.linalg.norm(q, axis=1, keepdims=True))
-    return rotations
-
-
-def object_rotation(obj) -> np.ndarray:
-    """The 3x3 object->world rotation of one scene object."""
-    return object_rotations([obj])[0]
+__all__ = ["world_vertices", "object_boxes", "empty_boxes"]
 
 
 def world_vertices(obj, rotation=None) -> np.ndarray:

@@ -39,7 +39,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .bounds import object_boxes, object_rotations, world_vertices
+from impl.render.transform import object_rotations
+
+from .bounds import object_boxes, world_vertices
 from .frustum import boxes_visible, frustum_corners, spheres_visible
 from .grid import Grid
 from .object_bsp import ObjectBSP

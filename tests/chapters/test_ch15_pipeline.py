@@ -228,6 +228,12 @@ def test_mirrored_object_keeps_outside_front_faces_and_normals():
     assert np.all(inside["depth"][hit] > 2.5)
 
 
+def test_zero_quaternion_is_a_clear_error():
+    tri = make_object([[-1, 1, 3], [1, 1, 3], [0, -1, 3]], [[0, 1, 2]], quaternion=(0, 0, 0, 0), name="bad")
+    with pytest.raises(ValueError, match="'bad': expected a non-zero quaternion"):
+        render(make_scene([tri]))
+
+
 def test_cull_modes_on_a_single_triangle():
     cw = [[-1, 1, 3], [1, 1, 3], [0, -1, 3]]      # clockwise seen from the camera: front
     ccw = [cw[0], cw[2], cw[1]]
