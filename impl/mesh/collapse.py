@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .normals import face_cross
+from .normals import face_normals
 from .trimesh import TriMesh
 
 
@@ -83,9 +83,7 @@ def vertex_split(mesh: TriMesh, record: CollapseRecord) -> TriMesh:
 
 
 def _plane_quadrics(positions, indices):
-    cross = face_cross(positions, indices)
-    length = np.linalg.norm(cross, axis=1, keepdims=True)
-    n = np.divide(cross, length, out=np.zeros_like(cross), where=length > 0)
+    n = face_normals(positions, indices)
     d = -np.einsum("ij,ij->i", n, positions[indices[:, 0]])
     plane = np.hstack([n, d[:, None]])
     face_q = plane[:, :, None] * plane[:, None, :]
