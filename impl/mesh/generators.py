@@ -223,8 +223,7 @@ def _icosahedron():
 
 def _orient_outward(positions, indices):
     """Flip triangles of a star-shaped (about the origin) mesh whose normal points inward."""
-    p = positions[indices]
-    inward = np.einsum("ij,ij->i", np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), p.sum(1)) < 0
+    inward = np.einsum("ij,ij->i", face_cross(positions, indices), positions[indices].sum(1)) < 0
     indices = indices.copy()
     indices[inward] = indices[inward][:, ::-1]
     return indices
