@@ -9,6 +9,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .normals import face_cross
+
 
 def directed_edges(indices):
     """(3F, 2) directed edges (v0,v1), (v1,v2), (v2,v0) of every triangle, triangle-major."""
@@ -96,8 +98,7 @@ def check_topology(positions, indices, area_tolerance=0.0) -> TopologyReport:
     inverse = inverse.ravel()
     later = np.flatnonzero(first[inverse] != np.arange(len(positions)))
     duplicates = np.stack([first[inverse[later]], later], 1) if len(later) else np.zeros((0, 2), int)
-    p = positions[i]
-    area2 = np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
+    area2 = np.linalg.norm(face_cross(positions, i), axis=1)
     repeated = (i[:, 0] == i[:, 1]) | (i[:, 1] == i[:, 2]) | (i[:, 0] == i[:, 2])
     degenerate = np.flatnonzero(repeated | (area2 <= 2 * area_tolerance))
     _, face_first, face_inverse = np.unique(np.sort(i, axis=1), axis=0, return_index=True, return_inverse=True)
