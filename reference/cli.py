@@ -46,8 +46,8 @@ def _progress(k: int, n: int, label: str, start: float) -> None:
     sys.stderr.flush()
 
 
-def select(args, fixtures: dict[str, Path]) -> list[str]:
-    from impl.scene import load_scene
+def select(args, fixtures: dict[str, Path], scene) -> list[str]:
+    """The fixture names to render, in order, without repeats; ``scene(name)`` loads one."""
     chosen = list(args.names)
     unknown = [n for n in chosen if n not in fixtures]
     if unknown:
@@ -56,8 +56,8 @@ def select(args, fixtures: dict[str, Path]) -> list[str]:
     if args.all:
         chosen += list(fixtures)
     if args.missing or args.stale:
-        for name, path in fixtures.items():
-            status = goldens.golden_status(load_scene(path, root=args.scenes), args.root)
+        for name in fixtures:
+            status = goldens.golden_status(scene(name), args.root)
             if (args.missing and status == "missing") or (args.stale and status == "stale"):
                 chosen.append(name)
     if not (args.names or args.all or args.missing or args.stale):
@@ -68,11 +68,17 @@ def select(args, fixtures: dict[str, Path]) -> list[str]:
 def run_render(args) -> int:
     from impl.scene import list_fixtures, load_scene
 
-    from .render_golden import compare, render_scene, tolerance, write_scene_golden
+    from .render_golden import Rendered, compare, render_scene, tolerance, write_scene_golden
     from .variant import chosen_variant, mitsuba
 
     fixtures = {p.stem: p for p in list_fixtures(args.scenes)}
-    names = select(args, fixtures)
+    loaded = {}
+
+    def scene_of(name):                   # each fixture is loaded (and hashed) once per run
+        if name not in loaded:
+            loaded[name] = load_scene(fixtures[name], root=args.scenes)
+        return loaded[name]
+    names = select(args, fixtures, scene_of)
     if not names:
         print("nothing to render: every selected golden is up to date")
         return 0
@@ -84,14 +90,13 @@ def run_render(args) -> int:
     rows, failed = [], []
     for k, name in enumerate(names):
         _progress(k, len(names), name, start)
-        scene = load_scene(fixtures[name], root=args.scenes)
+        scene = scene_of(name)
         rendered = render_scene(scene)
         if args.check:
             with tempfile.TemporaryDirectory() as tmp:
                 write_scene_golden(scene, rendered, Path(tmp), command)
                 fresh = goldens.read_golden(name, Path(tmp))
             old = goldens.read_golden(name, args.root)
-            from .render_golden import Rendered
             diffs = compare(old, Rendered(fresh.gbuffer, fresh.book, fresh.pbr, fresh.pbr_variance))
             bad = [key for key, d in diffs.items() if d > tolerance(key)]
             status = "missing" if not old.exists else goldens.golden_status(scene, args.root)
