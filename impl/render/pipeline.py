@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from impl.mesh.normals import face_normals
 from impl.render.camera import camera_basis, view_matrix, zoom_xy
 from impl.render.clip import clip_matrix
 from impl.render.cull import CULL_MODES
@@ -57,14 +58,6 @@ class Frame:
     def __post_init__(self):
         self.tri_used = np.zeros(len(self.tris), np.uint8)
         self.vert_used = np.zeros(len(self.positions), np.uint8)
-
-
-def face_normals(positions, tris):
-    """Unit geometric normals cross(p1 - p0, p2 - p0) of triangles (0 when degenerate)."""
-    p0, p1, p2 = positions[tris[:, 0]], positions[tris[:, 1]], positions[tris[:, 2]]
-    n = np.cross(p1 - p0, p2 - p0)
-    length = np.linalg.norm(n, axis=1, keepdims=True)
-    return np.divide(n, length, out=np.zeros_like(n), where=length > 0)
 
 
 def _check_indices(obj):
