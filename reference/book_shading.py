@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .frames import camera_frame
+
 
 def _dot(a, b):
     return np.einsum("...i,...i->...", a, b)
@@ -81,7 +83,6 @@ def fog_factor(scene, p: np.ndarray) -> np.ndarray | None:
         return None
     eye = np.asarray(scene.camera.position, np.float64)
     if fog.distance == "depth":
-        from .frames import camera_frame
         d = camera_frame(scene.camera).camera_z(p)
     else:
         d = np.linalg.norm(p - eye, axis=-1)
