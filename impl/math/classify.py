@@ -17,7 +17,7 @@ __all__ = [
 ]
 
 
-def _split(m, homogeneous):
+def _split(m, homogeneous, tol=None):
     m = as_float(m)
     if m.ndim < 2 or m.shape[-1] != m.shape[-2]:
         raise ValueError(f"classify: expected a square matrix (..., n, n), got shape {m.shape}")
@@ -25,7 +25,7 @@ def _split(m, homogeneous):
         if m.shape[-1] != 4:
             raise ValueError(f"classify: homogeneous=True needs (..., 4, 4), got shape {m.shape}")
         col = m[..., :, 3]
-        affine = np.all(np.abs(col - np.array([0, 0, 0, 1], dtype=m.dtype)) <= _tol(m), axis=-1)
+        affine = np.all(np.abs(col - np.array([0, 0, 0, 1], dtype=m.dtype)) <= _tol(m, tol), axis=-1)
         return m[..., :3, :3], m[..., 3, :3], affine
     lead = m.shape[:-2]
     return m, np.zeros(lead + (m.shape[-1],), dtype=m.dtype), np.ones(lead, dtype=bool)
@@ -41,18 +41,18 @@ def _gram(a):
 
 def is_linear(m, homogeneous=False, tol=None):
     """F(a + b) = F(a) + F(b), F(ka) = kF(a) (8.8.1): no translation, affine."""
-    a, t, affine = _split(m, homogeneous)
+    a, t, affine = _split(m, homogeneous, tol)
     return affine & np.all(np.abs(t) <= _tol(a, tol), axis=-1)
 
 
 def is_affine(m, homogeneous=False, tol=None):
     """v' = v M + b (8.8.2): every n x n matrix; a 4x4 one with last column [0 0 0 1]."""
-    return _split(m, homogeneous)[2]
+    return _split(m, homogeneous, tol)[2]
 
 
 def is_invertible(m, homogeneous=False, tol=None):
     """det != 0 (8.8.3): everything except projections (relative to the row scale)."""
-    a, _, affine = _split(m, homogeneous)
+    a, _, affine = _split(m, homogeneous, tol)
     rows = np.prod(np.sqrt(np.sum(a * a, axis=-1)), axis=-1)
     return affine & (np.abs(determinant(a)) > _tol(a, tol) * rows)
 
@@ -69,21 +69,21 @@ def _scale_orthogonal(a, tol):
 def is_angle_preserving(m, homogeneous=False, tol=None):
     """Angles and their sense kept (8.8.4): rotation, uniform scale, translation; det > 0
     (a reflection flips the sense of angles)."""
-    a, _, affine = _split(m, homogeneous)
+    a, _, affine = _split(m, homogeneous, tol)
     ok, _ = _scale_orthogonal(a, _tol(a, tol))
     return affine & ok & (determinant(a) > 0)
 
 
 def is_orthogonal(m, homogeneous=False, tol=None):
     """M M^T = I (8.8.5, Eq 9.8): rotation, reflection, translation; det = +-1."""
-    a, _, affine = _split(m, homogeneous)
+    a, _, affine = _split(m, homogeneous, tol)
     err = np.max(np.abs(_gram(a) - np.eye(a.shape[-1], dtype=a.dtype)), axis=(-1, -2))
     return affine & (err <= _tol(a, tol))
 
 
 def is_rigid(m, homogeneous=False, tol=None):
     """Rigid body / proper (8.8.6): orthogonal with det = +1 (rotation and translation)."""
-    a, _, _ = _split(m, homogeneous)
+    a, _, _ = _split(m, homogeneous, tol)
     return is_orthogonal(m, homogeneous, tol) & (determinant(a) > 0)
 
 
@@ -94,7 +94,7 @@ def is_length_preserving(m, homogeneous=False, tol=None):
 
 def is_volume_preserving(m, homogeneous=False, tol=None):
     """Areas/volumes kept (ignoring sign): |det| = 1 (rigid, reflection, shear)."""
-    a, _, affine = _split(m, homogeneous)
+    a, _, affine = _split(m, homogeneous, tol)
     return affine & (np.abs(np.abs(determinant(a)) - 1) <= _tol(a, tol))
 
 

@@ -209,3 +209,14 @@ def test_classification_of_linear_3x3_and_projective_4x4():
     assert classify.is_orthogonal(batch).tolist() == [True, False]
     with pytest.raises(ValueError, match="square"):
         classify.is_linear(np.ones((3, 4)))
+
+
+def test_tol_applies_to_the_affine_column_check():
+    # a last column off [0 0 0 1] by 1e-6: not affine at the default sqrt(eps) ~ 1.5e-8, affine
+    # (and so rigid) when the caller passes tol = 1e-3, for every predicate that checks it
+    m = np.eye(4)
+    m[2, 3] = 1e-6
+    assert not classify.is_affine(m, homogeneous=True)
+    assert not classify.is_rigid(m, homogeneous=True)
+    assert classify.is_affine(m, homogeneous=True, tol=1e-3)
+    assert classify.is_rigid(m, homogeneous=True, tol=1e-3)
