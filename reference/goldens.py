@@ -146,7 +146,8 @@ def required_files(scene) -> list[str]:
 
 
 def golden_status(scene, root: str | Path = "golden") -> str:
-    """"missing" (no meta.json), "stale" (scene hash differs or a needed pass is absent) or "ok"."""
+    """"missing" (no meta.json), "stale" (``scene_sha256`` or ``scene_content_sha256`` differs
+    from the loaded scene's, or a file the scene needs is absent) or "ok"."""
     folder = resolve_root(root) / scene.name
     meta_path = folder / "meta.json"
     if not meta_path.is_file():

@@ -167,6 +167,8 @@ class Pbr:
 
 @dataclass(frozen=True)
 class Scene:
+    """A loaded fixture (``impl.scene.load_scene``). ``objects[k]`` has object id k + 1 in the
+    G-buffer, 0 being the background; ``sha256`` decides when its goldens are stale."""
     name: str
     chapter: int
     description: str
