@@ -16,7 +16,7 @@ import numpy as np
 
 from . import _kernels
 from ._arrays import as_float, check_trailing, flatten_batch
-from .mathutil import wrap_canonical
+from .mathutil import wrap_canonical, wrap_pi
 
 __all__ = [
     "object_to_inertial_matrix", "inertial_to_object_matrix",
@@ -183,9 +183,7 @@ def is_canonical(heading, pitch=None, bank=None, gimbal_tolerance=None):
 
 def interpolate(e0, e1, t):
     """Naive Euler interpolation on the shortest arc per angle (10.3.4): both ends canonized,
-    delta wrapped into [-pi, pi) by wrap(x) = x - 2 pi floor((x + pi) / 2 pi), then e0 + t delta."""
+    delta wrapped into [-pi, pi) by ``wrap_pi`` (Listing 11.1), then e0 + t delta."""
     e0, e1, t = as_float(e0, e1, t)
     a = canonize(e0)
-    d = canonize(e1) - a
-    d = d - 2 * np.pi * np.floor((d + np.pi) / (2 * np.pi))
-    return a + t[..., None] * d
+    return a + t[..., None] * wrap_pi(canonize(e1) - a)
