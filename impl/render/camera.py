@@ -1,5 +1,6 @@
 """The camera (15.2): window, pixel aspect (eq. 15.1), zoom <-> field of view (eq. 15.2, with the
-corrected zoom ratio of 15.2.4), the camera basis and the world->camera (view) matrix (15.3.2).
+corrected zoom ratio of 15.2.4), the camera basis, the world->camera (view) matrix (15.3.2) and
+the world->clip matrix (15.3.3).
 
 Matrices are 4x4 homogeneous row-vector matrices: ``[x y z 1] @ M``.
 """
@@ -9,6 +10,7 @@ import math
 
 import numpy as np
 
+from impl.render.clip import clip_matrix
 from impl.render.transform import euler_object_to_inertial
 
 
@@ -75,3 +77,13 @@ def view_matrix(eye: np.ndarray, basis: np.ndarray) -> np.ndarray:
     m[:3, :3] = basis.T
     m[3, :3] = -np.asarray(eye, dtype=np.float64) @ basis.T
     return m
+
+
+def world_to_clip(camera, width: int, height: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(eye, R, M): the camera basis above and the 4x4 world->clip matrix ``M = view_matrix @
+    clip_matrix`` (15.3.2-15.3.3, eq. 15.4 / 15.5) for a ``width`` x ``height`` window: the one
+    frustum the rasteriser clips against and the visibility queries cull with."""
+    eye, basis = camera_basis(camera)
+    zoom_x, zoom_y = zoom_xy(camera.fov_x, width, height, camera.pixel_aspect)
+    camera_to_clip = clip_matrix(zoom_x, zoom_y, float(camera.near), float(camera.far), camera.clip_style)
+    return eye, basis, view_matrix(eye, basis) @ camera_to_clip

@@ -11,8 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from impl.mesh.normals import face_normals
-from impl.render.camera import camera_basis, view_matrix, zoom_xy
-from impl.render.clip import clip_matrix
+from impl.render.camera import world_to_clip
 from impl.render.cull import CULL_MODES
 from impl.render.fragment import SHADING_MODES, shade_fragments
 from impl.render.raster import (O_CULL, O_CUTOFF, O_DIFFUSE, O_HAS_UV, O_MIRRORED, O_OPACITY,
@@ -263,11 +262,8 @@ def render(scene, *, ssaa: int | None = None, objects=None, gbuffer: bool = True
                          f"resolution")
     order = _select(scene, objects, stats)
 
-    eye, basis = camera_basis(scene.camera)
-    cam = scene.camera
-    zx, zy = zoom_xy(cam.fov_x, width, height, cam.pixel_aspect)
-    view_clip = view_matrix(eye, basis) @ clip_matrix(zx, zy, cam.near, cam.far, cam.clip_style)
-    directx = cam.clip_style == "directx"
+    eye, basis, view_clip = world_to_clip(scene.camera, width, height)
+    directx = scene.camera.clip_style == "directx"
     with np.errstate(all="ignore"):  # non-finite vertices are dropped by the rasteriser
         frame = pack_frame_geometry(scene, order, view_clip)
     t1 = time.perf_counter()

@@ -12,8 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from impl.render.camera import camera_basis, view_matrix, zoom_xy
-from impl.render.clip import clip_matrix
+from impl.render.camera import world_to_clip
 from impl.render.screen import clip_to_screen as _clip_to_screen
 
 __all__ = ["View", "view_from_camera", "clip_to_screen"]
@@ -38,10 +37,8 @@ class View:
 def view_from_camera(camera, width: int, height: int) -> View:
     """Build the :class:`View` of ``camera`` (an :class:`impl.scene.model.Camera`) for a
     ``width`` x ``height`` window (15.3)."""
-    eye, basis = camera_basis(camera)
-    zoom_x, zoom_y = zoom_xy(camera.fov_x, width, height, camera.pixel_aspect)
-    camera_to_clip = clip_matrix(zoom_x, zoom_y, float(camera.near), float(camera.far), camera.clip_style)
-    return View(eye=eye, basis=basis, world_to_clip=view_matrix(eye, basis) @ camera_to_clip,
+    eye, basis, matrix = world_to_clip(camera, width, height)
+    return View(eye=eye, basis=basis, world_to_clip=matrix,
                 clip_style=camera.clip_style, width=int(width), height=int(height),
                 near=float(camera.near), far=float(camera.far))
 

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from impl.render.camera import (camera_basis, fov_from_zoom, pixel_aspect, view_matrix, zoom_from_fov,
-                                zoom_xy)
+from impl.render.camera import (camera_basis, fov_from_zoom, pixel_aspect, view_matrix, world_to_clip,
+                                zoom_from_fov, zoom_xy)
 from impl.render.clip import (FAR, LEFT, NEAR, RIGHT, TOP, BOTTOM, clip_matrix, clip_polygon,
                               clip_triangle, outcode, outcodes)
 from impl.render.cull import is_backfacing_3d, keep_screen, screen_signed_area
@@ -85,6 +85,16 @@ def test_clip_matrices_map_near_and_far(style, z_near):
     # a point on the right frustum plane x = z / zoom_x has x/w = 1
     c = np.array([7.0 / 1.5, 7.0 / 2.0, 7.0, 1.0]) @ m
     assert c[0] / c[3] == pytest.approx(1.0) and c[1] / c[3] == pytest.approx(1.0)
+
+
+def test_world_to_clip_composes_view_and_clip_matrices():
+    cam = Camera(np.array([1.0, 2.0, -3.0]), np.array([4.0, 0.0, 5.0]), np.array([0.0, 1.0, 0.0]), None,
+                 60, 0.5, 40, pixel_aspect=1.25, clip_style="directx")
+    eye, r, m = world_to_clip(cam, 320, 200)
+    zx, zy = zoom_xy(60, 320, 200, 1.25)
+    assert np.array_equal(m, view_matrix(eye, r) @ clip_matrix(zx, zy, 0.5, 40.0, "directx"))
+    c = np.append(cam.target, 1.0) @ m                  # the target is at the window centre
+    assert np.allclose(c[:2], 0, atol=1e-12) and c[3] == pytest.approx(np.linalg.norm(cam.target - eye))
 
 
 def test_minimal_clip_matrix_gives_projection():
