@@ -9,13 +9,20 @@ from pathlib import Path
 
 import numpy as np
 
+from impl.mesh.generators import GENERATORS
+from impl.mesh.io import read_mesh
+from impl.mesh.normals import vertex_normals
+from impl.mesh.strips import fan_to_triangles, strip_to_triangles
+from impl.mesh.trimesh import TriMesh
+from impl.mesh.weld import weld
+
 from .files import resolve_inside
 from .model import Material, Object, Texture
 from .schema import Checker
 from .sections import parse_orientation
 from .textures import BUILTINS, builtin, read_texture
 
-GENERATOR_NAMES = ("box", "cone", "cylinder", "icosphere", "plane", "quad", "sphere", "teapot", "torus")
+GENERATOR_NAMES = tuple(sorted(GENERATORS))     # contract A: box, cone, ..., torus
 INLINE_KINDS = ("triangles", "strip", "fan")
 MESH_KINDS = GENERATOR_NAMES + ("file",) + INLINE_KINDS
 MAX_ARRAY_COPIES = 10000
@@ -139,8 +146,6 @@ def build_mesh(ctx: Context, key: str, t: dict, kind: str):
     if kind in INLINE_KINDS:
         positions, indices, normals, uvs = inline_mesh(ck, key, t, kind)
     elif kind == "file":
-        from impl.mesh.io import read_mesh
-
         path = resolve_inside(ck, f"{key}.file", ck.require(t, key, "file", "a mesh file path",
                               'Add file = "meshes/name.ply" (or .obj).'), ctx.base, ctx.root, (".ply", ".obj"))
         ctx.use_file(path)
@@ -158,17 +163,12 @@ def build_mesh(ctx: Context, key: str, t: dict, kind: str):
         ck.fail(f"{key}.normals", '"auto" (keep vertex_normals) or "none"', mode,
                 "Remove vertex_normals or let normals recompute them, not both.")
     if "weld" in t:
-        from impl.mesh.trimesh import TriMesh
-        from impl.mesh.weld import weld
-
         tol = ck.number(f"{key}.weld", t["weld"], lo=0, fix="Use a welding distance >= 0, e.g. 1e-6.")
         welded = weld(TriMesh(positions, indices, normals, uvs), tol)
         positions, indices, normals, uvs = welded.positions, welded.indices, welded.normals, welded.uvs
     if mode == "none":
         normals = None
     elif mode in ("average", "angle"):
-        from impl.mesh.normals import vertex_normals
-
         normals = vertex_normals(positions, indices, weighting=mode)
     as_array = lambda a, dt: None if a is None else np.ascontiguousarray(a, dtype=dt)  # noqa: E731
     return (as_array(positions, np.float64), as_array(indices, np.int32),
@@ -189,8 +189,6 @@ def inline_mesh(ck: Checker, key: str, t: dict, kind: str):
         ck.fail(f"{key}.indices", f"0-based indices in [0, {n - 1}]", raw,
                 f"There are {n} vertices; fix the out-of-range index.")
     if kind != "triangles":
-        from impl.mesh.strips import fan_to_triangles, strip_to_triangles
-
         indices = (strip_to_triangles if kind == "strip" else fan_to_triangles)(indices.astype(np.int32))
     uvs = normals = None
     if "uvs" in t:
@@ -209,8 +207,6 @@ def inline_mesh(ck: Checker, key: str, t: dict, kind: str):
 
 def generate(ck: Checker, key: str, kind: str, params):
     """Call the impl.mesh generator ``kind`` with the fixture's ``params`` (keyword arguments)."""
-    from impl.mesh.generators import GENERATORS
-
     gen = GENERATORS[kind]
     t = ck.table(f"{key}.params", params, inspect.signature(gen).parameters)
     kwargs = {k: tuple(v) if isinstance(v, list) else v for k, v in t.items()}
