@@ -14,20 +14,10 @@ from pathlib import Path
 
 import numpy as np
 
+from _timing import best_of
 from impl.geometry import intersect_rays_aabbs, intersect_rays_triangles, nearest_triangle_hits
 
 RESULTS = Path(__file__).parent / "results" / "geometry.md"
-
-
-def best_time(fn, repeats):
-    """Best wall time of ``repeats`` calls (after one warm-up call, which also compiles)."""
-    fn()
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def numpy_ray_triangle(org, delta, v0, v1, v2, t_max=1.0):
@@ -101,7 +91,7 @@ def mitsuba_single_triangle(org, delta, tri, repeats):
     start = time.perf_counter()
     t_first = run()
     first = time.perf_counter() - start
-    seconds = best_time(run, repeats)
+    seconds = best_of(run, repeats)
     return seconds, first, variant, np.where(np.isfinite(t_first), t_first / length, np.inf)
 
 
@@ -117,9 +107,9 @@ def main():
     # 1. one triangle, n rays (the single-triangle batch shared with Mitsuba)
     org, delta, tri = single_triangle_batch(n, rng)
     v = [t[None, :] for t in tri]
-    ours_pairs = best_time(lambda: intersect_rays_triangles(org, delta, *tri, cull="none"), repeats)
-    ours_nearest = best_time(lambda: nearest_triangle_hits(org, delta, *v, cull="none"), repeats)
-    numpy_s = best_time(lambda: numpy_ray_triangle(org, delta, *tri), repeats)
+    ours_pairs = best_of(lambda: intersect_rays_triangles(org, delta, *tri, cull="none"), repeats)
+    ours_nearest = best_of(lambda: nearest_triangle_hits(org, delta, *v, cull="none"), repeats)
+    numpy_s = best_of(lambda: numpy_ray_triangle(org, delta, *tri), repeats)
     ours_t = intersect_rays_triangles(org, delta, *tri, cull="none").t
     np_t = numpy_ray_triangle(org, delta, *tri)
     agree_numpy = np.mean(np.isfinite(ours_t) == np.isfinite(np_t))
@@ -142,16 +132,16 @@ def main():
     tris = rng.normal(size=(3, n, 3)) + [0.0, 0.0, 5.0]
     org2 = rng.normal(size=(n, 3))
     delta2 = (tris.mean(axis=0) + rng.normal(size=(n, 3)) - org2) * 1.5
-    distinct_ours = best_time(lambda: intersect_rays_triangles(org2, delta2, *tris, cull="none"), repeats)
-    distinct_np = best_time(lambda: numpy_ray_triangle(org2, delta2, *tris), repeats)
+    distinct_ours = best_of(lambda: intersect_rays_triangles(org2, delta2, *tris, cull="none"), repeats)
+    distinct_np = best_of(lambda: numpy_ray_triangle(org2, delta2, *tris), repeats)
 
     # 3. rays x triangles, nearest hit (1000 x 1000 = 1e6 pairs)
     k = int(round(np.sqrt(n)))
     grid_tris = rng.normal(size=(3, k, 3)) + [0.0, 0.0, 5.0]
     grid_org = rng.normal(size=(k, 3))
     grid_delta = (grid_tris.mean(axis=(0, 1)) + rng.normal(size=(k, 3)) * 2 - grid_org) * 1.5
-    grid_ours = best_time(lambda: nearest_triangle_hits(grid_org, grid_delta, *grid_tris, cull="none"), repeats)
-    grid_np = best_time(
+    grid_ours = best_of(lambda: nearest_triangle_hits(grid_org, grid_delta, *grid_tris, cull="none"), repeats)
+    grid_np = best_of(
         lambda: numpy_ray_triangle(grid_org[:, None], grid_delta[:, None], *(t[None] for t in grid_tris)).min(axis=1),
         repeats,
     )
@@ -161,8 +151,8 @@ def main():
     hi = lo + rng.uniform(0.1, 2.0, size=(n, 3))
     org4 = rng.normal(size=(n, 3)) * 3
     delta4 = ((lo + hi) / 2 - org4) * 1.5 + rng.normal(size=(n, 3))
-    box_ours = best_time(lambda: intersect_rays_aabbs(org4, delta4, lo, hi), repeats)
-    box_np = best_time(lambda: numpy_slab(org4, delta4, lo, hi), repeats)
+    box_ours = best_of(lambda: intersect_rays_aabbs(org4, delta4, lo, hi), repeats)
+    box_np = best_of(lambda: numpy_slab(org4, delta4, lo, hi), repeats)
     box_agree = np.mean(np.isfinite(intersect_rays_aabbs(org4, delta4, lo, hi).t) == np.isfinite(numpy_slab(org4, delta4, lo, hi)))
 
     def mp(seconds, count=n):

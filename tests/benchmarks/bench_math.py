@@ -8,9 +8,7 @@ operations per call in microseconds (best of 15 timeit runs). Report ratios: the
 
 import argparse
 import platform
-import statistics
 import sys
-import time
 import timeit
 from pathlib import Path
 
@@ -19,6 +17,7 @@ import numpy as np
 import scipy
 from scipy.spatial.transform import Rotation as R
 
+from _timing import median_of
 from impl.math import Matrix4x3, Quaternion, Vector3, euler, quaternion as Q
 from impl.math.vector3 import cross_product
 
@@ -95,16 +94,6 @@ def np_euler_o2i(e):
     return m
 
 
-def median_time(f, repeat):
-    f()                                   # warm-up (numba compile, caches)
-    ts = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        f()
-        ts.append(time.perf_counter() - t0)
-    return statistics.median(ts)
-
-
 def per_call_us(f, repeat=15, seconds=0.02):
     """Best of ``repeat`` runs of about ``seconds`` each (the minimum filters out the moments
     when other jobs hold the CPU)."""
@@ -157,7 +146,7 @@ def main(argv=None):
     ]
     batched = []
     for name, ours, ref, sp in cases:
-        to, tn, ts = (median_time(f, args.repeat) for f in (ours, ref, sp))
+        to, tn, ts = (median_of(f, args.repeat) for f in (ours, ref, sp))
         batched.append((name, to, tn, ts))
         print(f"{name:22s} ours {to * 1e3:8.2f} ms  numpy {tn * 1e3:8.2f} ms  scipy {ts * 1e3:8.2f} ms", flush=True)
 

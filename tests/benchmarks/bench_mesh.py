@@ -5,49 +5,40 @@ in the same run; the machine is shared, so absolute times are noisy).
 """
 
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
+from _timing import best_of  # noqa: E402
 from impl.mesh.generators import plane, teapot, uv_sphere  # noqa: E402
 from impl.mesh.normals import vertex_normals  # noqa: E402
 from impl.mesh.vertex_cache import optimize_triangle_order, simulate_fifo_cache  # noqa: E402
 from impl.mesh.weld import detach, weld, weld_map  # noqa: E402
 
 
-def best(fn, repeat=5):
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return min(times)
-
-
 def main():
     mesh = uv_sphere(rings=224, segments=226)                 # ~100k triangles
     soup = detach(mesh)                                        # ~300k corners to weld
     weld_map(soup.positions[:10], 1e-9)                        # compile outside the timing
-    t_exact = best(lambda: np.unique(soup.positions, axis=0, return_inverse=True))
-    t_weld = best(lambda: weld_map(soup.positions, 1e-9))
-    t_weld_mesh = best(lambda: weld(soup, 1e-9), 3)
+    t_exact = best_of(lambda: np.unique(soup.positions, axis=0, return_inverse=True))
+    t_weld = best_of(lambda: weld_map(soup.positions, 1e-9))
+    t_weld_mesh = best_of(lambda: weld(soup, 1e-9), 3)
     from scipy.spatial import cKDTree
 
-    t_kd = best(lambda: cKDTree(soup.positions).query_pairs(1e-9, output_type="ndarray"), 3)
-    t_avg = best(lambda: vertex_normals(mesh.positions, mesh.indices, "average"))
-    t_angle = best(lambda: vertex_normals(mesh.positions, mesh.indices, "angle"))
+    t_kd = best_of(lambda: cKDTree(soup.positions).query_pairs(1e-9, output_type="ndarray"), 3)
+    t_avg = best_of(lambda: vertex_normals(mesh.positions, mesh.indices, "average"))
+    t_angle = best_of(lambda: vertex_normals(mesh.positions, mesh.indices, "angle"))
     import pyvista
 
     data = pyvista.PolyData(mesh.positions, np.hstack([np.full((mesh.triangle_count, 1), 3), mesh.indices]).ravel())
-    t_vtk = best(lambda: data.compute_normals(cell_normals=False, split_vertices=False, consistent_normals=False,
-                                              auto_orient_normals=False), 3)
-    t_teapot = best(lambda: teapot(32), 3)
+    t_vtk = best_of(lambda: data.compute_normals(cell_normals=False, split_vertices=False, consistent_normals=False,
+                                                 auto_orient_normals=False), 3)
+    t_teapot = best_of(lambda: teapot(32), 3)
     grid = plane(segments=(64, 64))
     shuffled = grid.indices[np.random.default_rng(0).permutation(grid.triangle_count)]
-    t_forsyth = best(lambda: optimize_triangle_order(shuffled, 16), 3)
+    t_forsyth = best_of(lambda: optimize_triangle_order(shuffled, 16), 3)
     ordered = optimize_triangle_order(shuffled, 16)
     pot = teapot(16)
     rows = [
