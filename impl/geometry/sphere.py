@@ -55,5 +55,6 @@ def bounding_sphere(points):
     distance from it (12.4.3; not the minimal sphere, which the book leaves to refs [4], [16])."""
     points = as_point_list("points", points)
     center = 0.5 * (points.min(axis=-2) + points.max(axis=-2))
-    radius = np.sqrt(np.max(dot(points - center[..., None, :], points - center[..., None, :]), axis=-1))
+    offsets = points - center[..., None, :]
+    radius = np.sqrt(np.max(dot(offsets, offsets), axis=-1))
     return center, radius
