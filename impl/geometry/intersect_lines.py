@@ -78,15 +78,14 @@ def intersect_rays_3d(p1, d1, p2, d2, tolerance=1e-9):
     p1, d1, p2, d2 = (as_vectors(n, v) for n, v in (("p1", p1), ("d1", d1), ("p2", p2), ("d2", d2)))
     cross = np.cross(d1, d2)
     denominator = dot(cross, cross)
-    scale = dot(d1, d1) * dot(d2, d2)
+    d11, d22 = dot(d1, d1), dot(d2, d2)
+    scale = d11 * d22
     parallel = ~(denominator > PARALLEL_TOLERANCE**2 * scale) | (scale == 0)
     offset = p2 - p1
     t1 = np.where(parallel, 0.0, safe_divide(dot(np.cross(offset, d2), cross), denominator))
-    t2_parallel = np.where(
-        dot(d2, d2) > 0, safe_divide(dot(-offset, d2), dot(d2, d2)), safe_divide(dot(offset, d1), dot(d1, d1))
-    )
+    t2_parallel = np.where(d22 > 0, safe_divide(dot(-offset, d2), d22), safe_divide(dot(offset, d1), d11))
     # For a zero-length d2 the "foot" moves along d1 instead: put t1 there and keep t2 = 0.
-    zero_d2 = dot(d2, d2) == 0
+    zero_d2 = d22 == 0
     t1 = np.where(parallel & zero_d2, t2_parallel, t1)
     t2 = np.where(parallel, np.where(zero_d2, 0.0, t2_parallel), safe_divide(dot(np.cross(offset, d1), cross), denominator))
     point1 = p1 + t1[..., None] * d1
