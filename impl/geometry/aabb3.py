@@ -10,7 +10,7 @@ import numpy as np
 
 from . import _kernels
 from ._arrays import as_vectors
-from .aabb import aabb_contains, transform_aabb
+from .aabb import aabb_contains, aabb_from_points, transform_aabb
 from .batched import intersect_rays_aabbs
 from .closest import closest_point_on_aabb
 from .intersect_aabb import aabbs_intersect, classify_aabb_plane, intersect_moving_aabb_plane, intersect_moving_aabbs
@@ -49,7 +49,7 @@ class AABB3:
             raise ValueError(f"Expected `points` of shape (N, 3), got {points.shape}.")
         box = cls()
         if len(points):
-            box.min, box.max = points.min(axis=0), points.max(axis=0)
+            box.min, box.max = aabb_from_points(points)
         return box
 
     def __repr__(self):
