@@ -141,11 +141,25 @@ def clip_polygon(vertices, normal, offset) -> np.ndarray:
     return dst[:m].copy()
 
 
+def clip_to_view_volume(polygon, style: str = "opengl") -> np.ndarray:
+    """Clip a convex clip-space polygon ``(K, 4 + A)`` (x, y, z, w, then A attributes
+    interpolated alongside) against the six clip planes (15.9.2): ``(M, 4 + A)``, M = 0 when
+    nothing with an area is left (points on a plane are inside). Used by the rasteriser's
+    kernel and, for box faces and portals, by the visibility queries (16.1, 16.6.2)."""
+    src = np.asarray(polygon, dtype=np.float64)
+    if src.ndim != 2 or src.shape[1] < 4:
+        raise ValueError(f"clip_to_view_volume: expected (K, 4 + attributes) clip-space rows, got "
+                         f"{src.shape}")
+    k = len(src)
+    rows = 8 * k + 8     # a pass turns n vertices into at most 4n/3 (n + 1 if convex): room for six
+    poly = np.zeros((rows, src.shape[1]))
+    poly[:k] = src
+    m = clip_homogeneous(poly, k, np.zeros_like(poly), np.zeros(rows), style == "directx")
+    return poly[:m].copy()
+
+
 def clip_triangle(clip_vertices, style: str = "opengl") -> tuple[np.ndarray, np.ndarray]:
     """Clip one clip-space triangle (3, 4) against the view volume: (polygon (m, 4), the
     original-triangle barycentrics of each output vertex (m, 3)); m = 0 when it is outside."""
-    poly = np.zeros((16, 7))
-    poly[:3, :4] = np.asarray(clip_vertices, dtype=np.float64)
-    poly[:3, 4:] = np.eye(3)
-    m = clip_homogeneous(poly, 3, np.zeros((16, 7)), np.zeros(16), style == "directx")
-    return poly[:m, :4].copy(), poly[:m, 4:].copy()
+    out = clip_to_view_volume(np.c_[np.asarray(clip_vertices, dtype=np.float64), np.eye(3)], style)
+    return out[:, :4], out[:, 4:]

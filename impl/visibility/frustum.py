@@ -6,9 +6,11 @@
   *trivially accepted* when their **OR** is zero (the printed "AND = 0" only means "not
   rejected" [OCR]); accepted boxes need no clipping.
 * Boxes that no single plane rejects are decided exactly by clipping their 6 faces against the
-  frustum (Sutherland-Hodgman in homogeneous clip space, 15.9.2). The box is invisible when every
-  face is clipped away **and** the frustum is not inside the box ([DERIVED]: the book's rule alone
-  would cull a box that encloses the camera).
+  frustum with the renderer's Sutherland-Hodgman clipper in homogeneous clip space (15.9.2,
+  :func:`impl.render.clip.clip_to_view_volume`). The box is invisible when every face is clipped
+  away (a face that only touches the frustum along an edge or at a point counts as clipped away:
+  it cannot cover a pixel) **and** the frustum is not inside the box ([DERIVED]: the book's rule
+  alone would cull a box that encloses the camera).
 * Spheres are classified against the 6 world-space frustum planes taken from the columns of the
   world->clip matrix ([DERIVED] in the checklist) with ``classifySpherePlane`` (13.15).
 """
@@ -20,6 +22,7 @@ from impl.geometry import aabb_corners, classify_sphere_plane
 # Listing 16.1 / fig. 16.2: the renderer's outcodes (eq. 15.3) and their bits, one per clip plane,
 # set when the point is outside that plane.
 from impl.render.clip import BOTTOM, FAR, LEFT, NEAR, RIGHT, TOP, outcodes
+from impl.render.clip import clip_to_view_volume as clip_polygon
 
 from .view import View
 
@@ -51,27 +54,6 @@ def _clip_plane_vectors(clip_style: str) -> np.ndarray:
 def to_clip(points, view: View) -> np.ndarray:
     """World points ``(..., 3)`` -> clip space ``(..., 4)``."""
     return np.asarray(points, float) @ view.world_to_clip[:3] + view.world_to_clip[3]
-
-
-def clip_polygon(polygon: np.ndarray, clip_style: str = "opengl") -> np.ndarray:
-    """Sutherland-Hodgman clip of a convex clip-space polygon ``(K, 4)`` against the 6 frustum
-    planes (15.9.2); returns the clipped polygon ``(M, 4)``, ``M = 0`` when nothing is left.
-    Points on a plane count as inside, so a polygon touching the frustum keeps its contact."""
-    poly = np.asarray(polygon, float)
-    for plane in _clip_plane_vectors(clip_style):
-        if len(poly) == 0:
-            break
-        dist = poly @ plane
-        nxt = np.roll(np.arange(len(poly)), -1)
-        out = []
-        for a, b in zip(range(len(poly)), nxt):
-            if dist[a] >= 0.0:
-                out.append(poly[a])
-            if (dist[a] >= 0.0) != (dist[b] >= 0.0):
-                s = dist[a] / (dist[a] - dist[b])
-                out.append(poly[a] + s * (poly[b] - poly[a]))
-        poly = np.array(out, float).reshape(-1, 4)
-    return poly
 
 
 def frustum_corners(view: View) -> np.ndarray:
