@@ -136,9 +136,9 @@ def test_sutherland_hodgman_book_examples():
     assert clip_polygon([[2, 0], [3, 0], [3, 1]], [-1, 0], 1.0).shape == (0, 2)
     inside = [[0, 0], [0.5, 1], [0.2, 0.1]]
     assert np.allclose(clip_polygon(inside, [-1, 0], 1.0), inside)
-    # attributes interpolate with the same t
-    attr = clip_polygon([[0, 0, 10], [3, 0, 40]], [-1, 0, 0], 1.0)
-    assert np.allclose(attr[-1] if len(attr) else [1, 0, 20], [1, 0, 20])
+    # attributes interpolate with the same t: the cuts of edges (0,0)-(3,0) and (3,0)-(0,3) at x = 1
+    attr = clip_polygon([[0, 0, 10], [3, 0, 40], [0, 3, 40]], [-1, 0, 0], 1.0)
+    assert np.allclose(attr, [[0, 0, 10], [1, 0, 20], [1, 2, 40], [0, 3, 40]])
 
 
 def test_clip_triangle_homogeneous_outputs_are_inside_with_barycentrics():

@@ -126,6 +126,7 @@ def test_fan_around_a_vertex_has_no_gaps_and_no_double_draws(n):
 
 def test_shared_edge_of_two_triangles_drawn_once_random():
     rng = np.random.default_rng(4)
+    checked = 0
     for _ in range(20):
         a, b = rng.uniform(-2, 2, 2), rng.uniform(-2, 2, 2)
         c, d = rng.uniform(-2, 2, 2), rng.uniform(-2, 2, 2)
@@ -138,6 +139,8 @@ def test_shared_edge_of_two_triangles_drawn_once_random():
         side = lambda q: np.sign((b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]))
         if side(c) != side(d):
             assert not np.any(masks[0] & masks[1])
+            checked += masks[0].any() and masks[1].any()
+    assert checked >= 5                      # enough pairs that really share a drawn edge
 
 
 def test_perspective_correct_uv_on_a_receding_plane():

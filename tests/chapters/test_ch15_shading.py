@@ -44,7 +44,10 @@ def test_colour_clamp_versus_scaling_by_the_largest_component():
     assert np.allclose(clamp_color([1, 2, 1]), [1, 1, 1])              # hue shifts to white
     assert np.allclose(scale_color_to_max([1, 2, 1]), [0.5, 1, 0.5])    # hue kept
     assert np.allclose(scale_color_to_max([[0.2, 0.5, 0.1]]), [[0.2, 0.5, 0.1]])
-    assert np.allclose(np.array([0.5, 0.2, 1.0]) * np.array([0.5, 1.0, 0.2]), [0.25, 0.2, 0.2])
+    # colour modulation (*) is component-wise: ambient (0.5, 1, 0.2) on m_diff (0.5, 0.2, 1)
+    quad = quad_object(-1, -1, 1, 1, 3.0, material=make_material((0.5, 0.2, 1.0)))
+    lit = render(make_scene([quad], ambient=(0.5, 1.0, 0.2))).color[24, 32]
+    assert np.allclose(lit, [0.25, 0.2, 0.2], atol=1e-6)
 
 
 def test_reflection_vector_is_unit_and_mirrors_l_about_n():
@@ -134,8 +137,11 @@ def test_eq_15_16_regrouping_equals_eq_15_14():
 def test_fog_density_and_blend_example():
     assert fog_density(20.0, 10.0, 50.0) == pytest.approx(0.25)
     assert fog_density(5.0, 10.0, 50.0) == 0.0 and fog_density(60.0, 10.0, 50.0) == 1.0
-    c, g = np.array([1.0, 0.0, 0.0]), np.array([0.5, 0.5, 0.5])
-    assert np.allclose(c + 0.25 * (g - c), [0.875, 0.125, 0.125])
+    # c + f (g_fog - c) with f = 0.25 (camera z 20 in 10..50) on red, grey fog
+    fog = Fog(np.array([0.5, 0.5, 0.5]), 10.0, 50.0, "depth")
+    quad = quad_object(-5, -5, 5, 5, 20.0, material=make_material((1.0, 0.0, 0.0)))
+    fogged = render(make_scene([quad], fog=fog)).color[24, 32]
+    assert np.allclose(fogged, [0.875, 0.125, 0.125], atol=1e-6)
 
 
 def test_linear_fog_changes_under_camera_yaw_spherical_does_not():

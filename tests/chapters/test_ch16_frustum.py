@@ -119,10 +119,7 @@ def test_sphere_test_agrees_with_brute_force_sampling(x, y, z, r):
     samples = np.array([x, y, z]) + dirs / np.linalg.norm(dirs, axis=1)[:, None] * r \
         * rng.uniform(0, 1, (3000, 1)) ** (1 / 3)
     any_inside = np.any(outcodes(clip_of(view, samples)) == 0)
-    if any_inside:
-        assert visible
-    if not visible:
-        assert not any_inside
+    assert visible or not any_inside
 
 
 def test_sphere_wholly_behind_one_plane_is_rejected():

@@ -71,8 +71,7 @@ def test_screen_rectangles():
 
 
 def test_grid_query_cells_cover_every_cell_the_frustum_touches():
-    view = view_at([3.0, 1.5, -2.0], [8.0, 0.5, 10.0], fov=70)
-    view = view_from_camera(Camera(position=view.eye, target=view.eye + view.basis[2],
+    view = view_from_camera(Camera(position=np.array([3.0, 1.5, -2.0]), target=np.array([8.0, 0.5, 10.0]),
                                    up=np.array([0.0, 1.0, 0.0]), orientation=None, fov_x=70,
                                    near=0.3, far=15.0), 256, 192)
     grid = Grid(np.array([[-20.0, 0, -20]]), np.array([[-19.5, 1, -19.5]]), cell_size=1.5,

@@ -266,7 +266,7 @@ def test_score_prefers_no_splits_and_balance_and_random_choice_is_seeded():
     walls = np.array([[[x, 0, 0], [x, 1, 0], [x, 0, 1]] for x in range(-3, 4)], float)
     scored = build_triangle_bsp(walls, candidates=len(walls))
     assert scored.splits == 0 and scored.depth() == 3            # the median wall at the root
-    assert scored.d[0] == pytest.approx(0.0) or abs(scored.d[0]) == pytest.approx(0.0)
+    assert scored.d[0] == pytest.approx(0.0, abs=1e-12)               # the wall x = 0
     a = build_triangle_bsp(random_triangles(60, 7), candidates=1, seed=11)
     b = build_triangle_bsp(random_triangles(60, 7), candidates=1, seed=11)
     np.testing.assert_array_equal(a.d, b.d)
