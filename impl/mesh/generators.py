@@ -11,6 +11,7 @@ import numpy as np
 
 from . import teapot_data as _teapot
 from .normals import face_cross, vertex_normals
+from .topology import repeats_a_vertex
 from .trimesh import TriMesh
 from .weld import delete_degenerate_triangles, weld_map
 
@@ -298,8 +299,7 @@ def teapot(subdivisions=8):
     positions = positions[by_position]                       # seam copies bit-identical: no cracks
     welded = by_position[indices]
     area2 = np.linalg.norm(face_cross(positions, welded), axis=1)
-    distinct = (welded[:, 0] != welded[:, 1]) & (welded[:, 1] != welded[:, 2]) & (welded[:, 0] != welded[:, 2])
-    indices = indices[distinct & (area2 > tolerance**2)]
+    indices = indices[~repeats_a_vertex(welded) & (area2 > tolerance**2)]
     normals = vertex_normals(positions, by_position[indices], weighting="angle")[by_position]
     by_uv = weld_map(positions, tolerance, uvs=uvs)
     mesh = TriMesh(positions, by_uv[indices], normals, uvs)

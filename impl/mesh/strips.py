@@ -9,6 +9,8 @@ Strip rule: vertices k, k+1, k+2 form triangle k; the winding alternates, so eve
 
 import numpy as np
 
+from .topology import repeats_a_vertex
+
 
 def _as_index_vector(name, value):
     array = np.asarray(value)
@@ -47,8 +49,7 @@ def strip_to_triangles(strip, skip=None, parity=0):
     dropping degenerate joins; ``skip`` (bool per strip vertex) is the "don't draw" flag:
     the triangle that ends on a flagged vertex is not drawn (fig. 14.6)."""
     triangles = strip_triangles_all(strip, parity)
-    keep = ((triangles[:, 0] != triangles[:, 1]) & (triangles[:, 1] != triangles[:, 2])
-            & (triangles[:, 0] != triangles[:, 2]))
+    keep = ~repeats_a_vertex(triangles)
     if skip is not None:
         skip = np.asarray(skip, dtype=bool)
         if skip.shape != (len(triangles) + 2,):
@@ -71,9 +72,7 @@ def triangles_to_strips(indices):
     triangles in s strips sends t + 2s vertices (14.1.5). Degenerate input triangles are
     dropped (a strip cannot carry them)."""
     triangles = _as_triangles(indices)
-    good = (triangles[:, 0] != triangles[:, 1]) & (triangles[:, 1] != triangles[:, 2]) \
-        & (triangles[:, 0] != triangles[:, 2])
-    triangles = triangles[good]
+    triangles = triangles[~repeats_a_vertex(triangles)]
     table = _directed_edge_table(triangles)
     used = np.zeros(len(triangles), dtype=bool)
 

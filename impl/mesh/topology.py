@@ -12,6 +12,12 @@ import numpy as np
 from .normals import face_cross
 
 
+def repeats_a_vertex(indices):
+    """Mask ``(F,)`` of the triangles that list a vertex more than once (degenerate, 14.3)."""
+    i = np.asarray(indices).reshape(-1, 3)
+    return (i[:, 0] == i[:, 1]) | (i[:, 1] == i[:, 2]) | (i[:, 0] == i[:, 2])
+
+
 def directed_edges(indices):
     """(3F, 2) directed edges (v0,v1), (v1,v2), (v2,v0) of every triangle, triangle-major."""
     i = np.asarray(indices).reshape(-1, 3)
@@ -99,8 +105,7 @@ def check_topology(positions, indices, area_tolerance=0.0) -> TopologyReport:
     later = np.flatnonzero(first[inverse] != np.arange(len(positions)))
     duplicates = np.stack([first[inverse[later]], later], 1) if len(later) else np.zeros((0, 2), int)
     area2 = np.linalg.norm(face_cross(positions, i), axis=1)
-    repeated = (i[:, 0] == i[:, 1]) | (i[:, 1] == i[:, 2]) | (i[:, 0] == i[:, 2])
-    degenerate = np.flatnonzero(repeated | (area2 <= 2 * area_tolerance))
+    degenerate = np.flatnonzero(repeats_a_vertex(i) | (area2 <= 2 * area_tolerance))
     _, face_first, face_inverse = np.unique(np.sort(i, axis=1), axis=0, return_index=True, return_inverse=True)
     duplicate_faces = np.flatnonzero(face_first[face_inverse.ravel()] != np.arange(len(i)))
     report = TopologyReport(isolated, duplicates, degenerate, boundary_edges(i), non_manifold_edges(i),

@@ -12,6 +12,7 @@ expected linear time, as the book's class promises).
 import numba
 import numpy as np
 
+from .topology import repeats_a_vertex
 from .trimesh import TriMesh
 
 
@@ -97,9 +98,7 @@ def weld_map(positions, tolerance, *, uvs=None, normals=None, min_normal_cos=Non
 
 def delete_degenerate_triangles(mesh: TriMesh) -> TriMesh:
     """Drop triangles that use a vertex more than once (14.3, fig. 14.11)."""
-    i = mesh.indices
-    keep = (i[:, 0] != i[:, 1]) & (i[:, 1] != i[:, 2]) & (i[:, 0] != i[:, 2])
-    return TriMesh(mesh.positions, i[keep], mesh.normals, mesh.uvs)
+    return TriMesh(mesh.positions, mesh.indices[~repeats_a_vertex(mesh.indices)], mesh.normals, mesh.uvs)
 
 
 def weld(mesh: TriMesh, tolerance: float, *, match_uvs=False, min_normal_cos=None) -> TriMesh:
