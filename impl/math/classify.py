@@ -9,7 +9,7 @@ Tolerances default to sqrt(eps) of the dtype, relative to the matrix scale.
 import numpy as np
 
 from ._arrays import as_float
-from .matrix import determinant
+from .matrix import determinant, orthogonality_error
 
 __all__ = [
     "is_linear", "is_affine", "is_invertible", "is_angle_preserving", "is_orthogonal",
@@ -77,8 +77,7 @@ def is_angle_preserving(m, homogeneous=False, tol=None):
 def is_orthogonal(m, homogeneous=False, tol=None):
     """M M^T = I (8.8.5, Eq 9.8): rotation, reflection, translation; det = +-1."""
     a, _, affine = _split(m, homogeneous, tol)
-    err = np.max(np.abs(_gram(a) - np.eye(a.shape[-1], dtype=a.dtype)), axis=(-1, -2))
-    return affine & (err <= _tol(a, tol))
+    return affine & (orthogonality_error(a) <= _tol(a, tol))
 
 
 def is_rigid(m, homogeneous=False, tol=None):
