@@ -140,16 +140,11 @@ def pack_frame_geometry(scene, order, view_clip) -> Frame:
 
 def _select(scene, objects, stats):
     if objects is None and scene.visibility.get("method"):
-        try:
-            from impl.visibility import select_objects
-        except ImportError as exc:  # no select_objects (yet): render everything
-            if exc.name != "impl.visibility":
-                raise
-            select_objects = None
-        if select_objects is not None:
-            selection = select_objects(scene)
-            stats["visibility"] = selection.stats
-            objects = selection.indices
+        from impl.visibility import select_objects   # here: impl.visibility imports impl.render
+
+        selection = select_objects(scene)
+        stats["visibility"] = selection.stats
+        objects = selection.indices
     if objects is None:
         return list(range(len(scene.objects)))
     order = sorted(int(i) for i in objects)
