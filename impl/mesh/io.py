@@ -1,4 +1,4 @@
-"""Reading and writing meshes (OBJ, PLY, and what else VTK reads) through pyvista.
+"""Reading meshes (OBJ, PLY, and what else VTK reads) through pyvista; writing OBJ and PLY.
 
 Positions and triangle index order are kept exactly as stored. A file written by a
 right-handed tool with counter-clockwise front faces already satisfies this package's rule
@@ -54,21 +54,6 @@ def read_mesh(path) -> TriMesh:
         raise ValueError(f"read_mesh: could not read {str(path)!r} as a mesh ({error}); "
                          "expected an OBJ or PLY file") from error
     return _from_polydata(data, str(path))
-
-
-def to_polydata(mesh: TriMesh):
-    """The mesh as a ``pyvista.PolyData`` (normals as point data, uvs v-flipped)."""
-    import pyvista
-
-    faces = np.hstack([np.full((mesh.triangle_count, 1), 3), mesh.indices]).ravel()
-    data = pyvista.PolyData(mesh.positions.copy(), faces)
-    if mesh.normals is not None:
-        data.point_data["Normals"] = mesh.normals
-    if mesh.uvs is not None:
-        uvs = mesh.uvs.copy()
-        uvs[:, 1] = 1.0 - uvs[:, 1]
-        data.active_texture_coordinates = uvs.astype(np.float32)  # VTK's PLY writer needs float32
-    return data
 
 
 def write_mesh(path, mesh: TriMesh) -> None:
