@@ -8,7 +8,7 @@ from functools import reduce
 
 import numpy as np
 
-from ._arrays import as_float, check_trailing
+from ._arrays import as_float
 
 __all__ = [
     "rotation_2d", "rotate_x", "rotate_y", "rotate_z", "rotate_about", "rotate_axis",
