@@ -8,7 +8,7 @@ from hypothesis.extra.numpy import arrays
 from impl.mesh.generators import _icosahedron, box, icosphere, quad, torus, uv_sphere
 from impl.mesh.normals import face_normals, vertex_normals
 from impl.mesh.topology import (boundary_edges, check_topology, edges, euler_characteristic, is_closed,
-                                is_consistently_wound, signed_volume)
+                                is_consistently_wound, repeats_a_vertex, signed_volume)
 from impl.mesh.weld import detach, weld
 
 TETRA_P = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float)
@@ -169,6 +169,12 @@ def test_icosphere_and_sphere_are_clean_after_welding():
         # the unwelded uv seam shows up as duplicate vertices and open edges
         report = check_topology(mesh.positions, mesh.indices)
         assert len(report.duplicate_vertices) and len(report.open_edges)
+
+
+def test_repeats_a_vertex_marks_each_repeated_pair():
+    indices = np.array([[0, 1, 2], [3, 3, 4], [5, 6, 6], [7, 8, 7], [9, 9, 9]])
+    assert repeats_a_vertex(indices).tolist() == [False, True, True, True, True]
+    assert repeats_a_vertex(np.zeros((0, 3), int)).shape == (0,)
 
 
 @settings(max_examples=40, deadline=None)
