@@ -10,7 +10,7 @@ import numpy as np
 
 from impl.render.transform import object_rotation, object_rotations
 
-__all__ = ["world_vertices", "object_boxes", "empty_boxes"]
+__all__ = ["world_vertices", "object_boxes"]
 
 
 def world_vertices(obj, rotation=None) -> np.ndarray:
@@ -20,15 +20,11 @@ def world_vertices(obj, rotation=None) -> np.ndarray:
     return positions @ rotation + np.asarray(obj.position, float)
 
 
-def empty_boxes(count: int = 0) -> tuple[np.ndarray, np.ndarray]:
-    """``count`` empty boxes (min = +inf, max = -inf: AABB3::empty with infinities)."""
-    return np.full((count, 3), np.inf), np.full((count, 3), -np.inf)
-
-
 def object_boxes(objects) -> tuple[np.ndarray, np.ndarray]:
     """World-space AABBs ``(N, 3), (N, 3)`` of a sequence of scene objects. An object without
-    vertices gets an empty box (min > max), which every culling test rejects."""
-    box_min, box_max = empty_boxes(len(objects))
+    vertices gets an empty box (min = +inf > max = -inf, AABB3::empty), which every culling test
+    rejects."""
+    box_min, box_max = np.full((len(objects), 3), np.inf), np.full((len(objects), 3), -np.inf)
     rotations = object_rotations(objects)
     for k, obj in enumerate(objects):
         if len(obj.positions):

@@ -39,6 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from impl.geometry import aabb_bounding_sphere
 from impl.render.transform import object_rotations
 
 from .bounds import object_boxes, world_vertices
@@ -172,9 +173,9 @@ def select_objects(scene, **overrides) -> Selection:
     if method == "frustum":
         volume = params.get("volume", "box")
         if volume == "sphere":
-            valid = np.all(box_min <= box_max, 1)
-            centers = np.where(valid[:, None], (box_min + box_max) / 2.0, 0.0)
-            radii = np.where(valid, np.linalg.norm(np.where(valid[:, None], box_max - box_min, 0.0), axis=1) / 2, 0.0)
+            valid = np.all(box_min <= box_max, 1)             # empty boxes: a point sphere at 0
+            centers, radii = aabb_bounding_sphere(np.where(valid[:, None], box_min, 0.0),
+                                                  np.where(valid[:, None], box_max, 0.0))   # 12.4.3
             stats["objects_tested"] = len(everyone)
             chosen = everyone[spheres_visible(view, centers, radii) & valid]
         elif volume == "box":

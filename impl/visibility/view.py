@@ -30,8 +30,6 @@ class View:
     clip_style: str                 # "opengl" (near at z = -w) or "directx" (near at z = 0)
     width: int
     height: int
-    near: float
-    far: float
 
 
 def view_from_camera(camera, width: int, height: int) -> View:
@@ -39,8 +37,7 @@ def view_from_camera(camera, width: int, height: int) -> View:
     ``width`` x ``height`` window (15.3)."""
     eye, basis, matrix = world_to_clip(camera, width, height)
     return View(eye=eye, basis=basis, world_to_clip=matrix,
-                clip_style=camera.clip_style, width=int(width), height=int(height),
-                near=float(camera.near), far=float(camera.far))
+                clip_style=camera.clip_style, width=int(width), height=int(height))
 
 
 def clip_to_screen(clip: np.ndarray, width: int, height: int) -> np.ndarray:
