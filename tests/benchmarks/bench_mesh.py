@@ -21,7 +21,6 @@ from impl.mesh.weld import detach, weld, weld_map  # noqa: E402
 def main():
     mesh = uv_sphere(rings=224, segments=226)                 # ~100k triangles
     soup = detach(mesh)                                        # ~300k corners to weld
-    weld_map(soup.positions[:10], 1e-9)                        # compile outside the timing
     t_exact = best_of(lambda: np.unique(soup.positions, axis=0, return_inverse=True))
     t_weld = best_of(lambda: weld_map(soup.positions, 1e-9))
     t_weld_mesh = best_of(lambda: weld(soup, 1e-9), 3)
