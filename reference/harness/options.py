@@ -193,12 +193,16 @@ def _number(source, key, value, lo, hi, allow_false=False):
     return float(value)
 
 
+def available_passes(has_pbr: bool) -> list[str]:
+    """Every pass a scene has: gbuffer and book, and pbr where the fixture has [pbr]."""
+    return [p for p in PASSES if p != "pbr" or has_pbr]
+
+
 def active_passes(compare: dict, has_pbr: bool, source: str = "<fixture>") -> list[str]:
     """The passes to check: ``[compare].passes`` or every pass the scene has."""
-    available = [p for p in PASSES if p != "pbr" or has_pbr]
     validate(compare, has_pbr, source)
     if "passes" not in compare:
-        return available
+        return available_passes(has_pbr)
     return [p for p in PASSES if p in compare["passes"]]
 
 
@@ -213,7 +217,7 @@ def validate(compare: dict, has_pbr: bool, source: str = "<fixture>") -> None:
                 f"{source}: [compare] {key}: unknown key; expected one of {list(valid_top)}."
                 f"{_closest(key, valid_top)}")
         if key == "passes":
-            available = [p for p in PASSES if p != "pbr" or has_pbr]
+            available = available_passes(has_pbr)
             if (not isinstance(value, list) or not value
                     or any(not isinstance(p, str) or p not in available for p in value)):
                 raise CompareOptionsError(

@@ -452,15 +452,14 @@ class SceneFile(pytest.File):
             raw = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
             error = ValueError(f"{self.path}: not valid TOML: {exc}")
-        passes, disabled = ["gbuffer", "book"], []
+        available = options.available_passes("pbr" in raw)
+        passes, disabled = available, []
         if error is None:
-            compare = raw.get("compare", {})
             try:
-                passes = options.active_passes(compare, "pbr" in raw, str(self.path))
-                disabled = [p for p in options.PASSES if p not in passes and (p != "pbr" or "pbr" in raw)]
+                passes = options.active_passes(raw.get("compare", {}), "pbr" in raw, str(self.path))
+                disabled = [p for p in available if p not in passes]
             except options.CompareOptionsError as exc:
                 error = exc
-                passes = ["gbuffer", "book"] + (["pbr"] if "pbr" in raw else [])
         xdist = self.config.pluginmanager.hasplugin("xdist")
         for pass_name in passes:
             item = GoldenItem.from_parent(self, name=f"test_golden[{self.path.stem}-{pass_name}]",
