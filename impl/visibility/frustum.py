@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from impl.geometry import aabb_corners, classify_sphere_plane
+from impl.geometry import aabb_contains, aabb_corners, classify_sphere_plane
 # Listing 16.1 / fig. 16.2: the renderer's outcodes (eq. 15.3) and their bits, one per clip plane,
 # set when the point is outside that plane.
 from impl.render.clip import BOTTOM, FAR, LEFT, NEAR, RIGHT, TOP, outcodes
@@ -30,7 +30,7 @@ __all__ = [
     "LEFT", "RIGHT", "BOTTOM", "TOP", "NEAR", "FAR",
     "REJECTED", "ACCEPTED", "CLIPPED", "CLIPPED_AWAY",
     "BOX_FACES", "outcodes", "to_clip", "classify_boxes", "boxes_visible", "clip_polygon",
-    "frustum_planes", "spheres_visible", "frustum_corners",
+    "frustum_planes", "spheres_visible", "frustum_corners", "holds_frustum_centre",
 ]
 
 # Box classifications returned by classify_boxes.
@@ -88,13 +88,17 @@ def classify_boxes(view: View, box_min: np.ndarray, box_max: np.ndarray,
     result[empty] = REJECTED
     undecided = np.flatnonzero(result == CLIPPED)
     if exact and len(undecided):
-        inner = frustum_corners(view).mean(axis=0)        # a point strictly inside the frustum
-        for k in undecided:
-            faces_survive = any(len(clip_polygon(clip[k, face], view.clip_style)) for face in BOX_FACES)
-            encloses = bool(np.all(box_min[k] <= inner) and np.all(inner <= box_max[k]))
-            if not (faces_survive or encloses):
+        enclosing = holds_frustum_centre(view, box_min[undecided], box_max[undecided])
+        for k in undecided[~enclosing]:
+            if not any(len(clip_polygon(clip[k, face], view.clip_style)) for face in BOX_FACES):
                 result[k] = CLIPPED_AWAY
     return result
+
+
+def holds_frustum_centre(view: View, box_min, box_max) -> np.ndarray:
+    """``(...)`` bool: the box holds the mean of the frustum's corners (a point strictly inside
+    it). A box none of whose faces survives clipping but that holds it encloses the frustum."""
+    return aabb_contains(box_min, box_max, frustum_corners(view).mean(axis=0))
 
 
 def boxes_visible(view: View, box_min: np.ndarray, box_max: np.ndarray,

@@ -22,7 +22,7 @@ import numpy as np
 
 from impl.geometry import aabb_corners
 
-from .frustum import BOX_FACES, boxes_visible, clip_polygon, frustum_corners, to_clip
+from .frustum import BOX_FACES, boxes_visible, clip_polygon, holds_frustum_centre, to_clip
 from .view import View, clip_to_screen
 
 __all__ = ["Rect", "Portal", "PortalGraph", "PortalResult", "polygon_rect", "box_rect"]
@@ -64,9 +64,7 @@ def polygon_rect(view: View, polygon) -> Rect | None:
 def box_rect(view: View, box_min, box_max) -> Rect | None:
     """Screen bounding rectangle of a world AABB: its faces clipped to the frustum, or the whole
     window when the box encloses the frustum (the camera inside a room); ``None`` if invisible."""
-    box_min, box_max = np.asarray(box_min, float), np.asarray(box_max, float)
-    inner = frustum_corners(view).mean(axis=0)
-    if np.all(box_min <= inner) and np.all(inner <= box_max):
+    if holds_frustum_centre(view, box_min, box_max):
         return Rect(0.0, 0.0, float(view.width), float(view.height))
     clip = to_clip(aabb_corners(box_min, box_max), view)
     return _rect_of_clip_polygons([clip[list(f)] for f in BOX_FACES], view)
