@@ -125,11 +125,8 @@ def test_quadtree_fixture_object_placement():
 
 def test_quadtree_ray_casts_across_the_city_equal_brute_force():
     sc = scene("ch16_quadtree_adaptive")
-    verts = [world_vertices(o) for o in sc.objects]
-    tris = [v[o.indices] for v, o in zip(verts, sc.objects)]
-    lo = np.array([v.min(0) for v in verts])
-    hi = np.array([v.max(0) for v in verts])
-    tree = Quadtree(lo, hi, max_depth=5, max_objects=4)
+    tris = [world_vertices(o)[o.indices] for o in sc.objects]
+    tree = Quadtree(*object_boxes(sc.objects), max_depth=5, max_objects=4)
     every = np.concatenate(tris)
     owner = np.concatenate([np.full(len(t), k) for k, t in enumerate(tris)])
 
