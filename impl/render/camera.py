@@ -10,8 +10,8 @@ import math
 
 import numpy as np
 
+from impl.math.euler import object_to_inertial_matrix
 from impl.render.clip import clip_matrix
-from impl.render.transform import euler_object_to_inertial
 
 
 def pixel_aspect(dev_phys: tuple[float, float], dev_res: tuple[float, float]) -> float:
@@ -56,7 +56,7 @@ def camera_basis(camera) -> tuple[np.ndarray, np.ndarray]:
     eye = np.asarray(camera.position, dtype=np.float64)
     if camera.orientation is not None:
         h, p, b = np.radians(np.asarray(camera.orientation, dtype=np.float64))
-        return eye, euler_object_to_inertial(h, p, b)
+        return eye, object_to_inertial_matrix(h, p, b)
     up = np.array([0.0, 1.0, 0.0]) if camera.up is None else np.asarray(camera.up, dtype=np.float64)
     forward = np.asarray(camera.target, dtype=np.float64) - eye
     norm_f = np.linalg.norm(forward)

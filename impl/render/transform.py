@@ -14,11 +14,6 @@ from impl.math.euler import object_to_inertial_matrix
 from impl.math.quaternion import to_matrix
 
 
-def euler_object_to_inertial(heading: float, pitch: float, bank: float) -> np.ndarray:
-    """Eq. 10.22 (radians): M with ``v_inertial = v_object @ M``."""
-    return np.asarray(object_to_inertial_matrix(heading, pitch, bank), dtype=np.float64)
-
-
 def object_rotations(objects) -> np.ndarray:
     """``(N, 3, 3)`` object->world rotations of scene objects: heading-pitch-bank (eq. 10.22) or
     a quaternion (eq. 10.23, normalised here), the identity when neither is set; one batched call
