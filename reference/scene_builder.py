@@ -98,10 +98,10 @@ def diffuse_bsdf(mi, material):
         "filter_type": tex.filter, "wrap_mode": tex.wrap}})
 
 
-def build_scene(scene, *, emitters=None, sampler=None, integrator_spp: int = 1,
-                pbr: bool = False) -> BuiltScene:
+def build_scene(scene, *, emitters=None, pbr: bool = False) -> BuiltScene:
     """Build the Mitsuba scene of ``scene``. ``pbr=True`` adds diffuse BSDFs and drops the
-    vertex normals of flat-shaded objects (their shading normal is the face normal)."""
+    vertex normals of flat-shaded objects (their shading normal is the face normal). The
+    sensor's own sampler is never used: the passes choose every film position themselves."""
     mi = mitsuba()
     frame = camera_frame(scene.camera)
     width, height = scene.image.width, scene.image.height
@@ -116,7 +116,7 @@ def build_scene(scene, *, emitters=None, sampler=None, integrator_spp: int = 1,
             "to_world": mi.ScalarTransform4f(sensor_matrix(frame).tolist()),
             "film": {"type": "hdrfilm", "width": width, "height": height, "pixel_format": "rgba",
                      "component_format": "float32", "rfilter": {"type": "box"}},
-            "sampler": sampler or {"type": "stratified", "sample_count": integrator_spp, "jitter": False},
+            "sampler": {"type": "stratified", "sample_count": 1, "jitter": False},
         },
     }
     for name, mesh, obj in zip(names, meshes, scene.objects):
