@@ -127,10 +127,8 @@ COLD = textwrap.dedent("""
 """)
 
 
-def cold_start(cache_dir=None):
-    env = dict(os.environ)
-    if cache_dir:
-        env["NUMBA_CACHE_DIR"] = cache_dir
+def cold_start(cache_dir):
+    env = dict(os.environ, NUMBA_CACHE_DIR=cache_dir)
     t = time.perf_counter()
     out = subprocess.run([sys.executable, "-c", COLD], capture_output=True, text=True, cwd=ROOT, env=env,
                          check=True).stdout.split()
@@ -153,8 +151,9 @@ def main():
             vtk = (float("nan"), float("nan"))
         rows.append((len(mesh.indices), size, full, bare, vtk, res.stats, with_g))
         print(rows[-1][:5], flush=True)
-    cold = cold_start(tempfile.mkdtemp(prefix="numba-cold-"))
-    warm = cold_start()
+    cache_dir = tempfile.mkdtemp(prefix="numba-cold-")
+    cold = cold_start(cache_dir)
+    warm = cold_start(cache_dir)  # the next process, on the cache the cold run filled
     write_report(rows, cold, warm, (load_before, os.getloadavg()[0]))
 
 
@@ -186,7 +185,7 @@ def write_report(rows, cold, warm, load):
               "Cold start, first render of `ch15_teapot_gouraud` in a fresh process (s):", "",
               "| numba cache | import | first render | process wall |", "|---|---|---|---|",
               f"| cold (fresh `NUMBA_CACHE_DIR`) | {cold[0]:.2f} | {cold[1]:.2f} | {cold[2]:.2f} |",
-              f"| warm | {warm[0]:.2f} | {warm[1]:.2f} | {warm[2]:.2f} |", ""]
+              f"| warm (the cache the cold run filled) | {warm[0]:.2f} | {warm[1]:.2f} | {warm[2]:.2f} |", ""]
     out = ROOT / "tests" / "benchmarks" / "results" / "render.md"
     out.write_text("\n".join(lines))
     print("\n".join(lines))
