@@ -36,7 +36,7 @@ def classifier(scene, *, transparent: str):
             if mat.opacity < 1.0:
                 act[:] = KEEP if transparent == "keep" else SKIP
             if mat.alpha_cutoff > 0.0:
-                _, alpha = material_albedo_alpha(mat, h.uv[sel])
+                _, alpha = material_albedo_alpha(mat, h.uv[sel], h.p[sel])
                 act[alpha < mat.alpha_cutoff] = SKIP
             action[sel] = act
             action[culled] = SKIP

@@ -1,4 +1,5 @@
-"""Texture lookups (15.6, contract D), in numpy: uv origin top-left (v = 0 is row 0).
+"""Texture lookups (15.6, contract D), in numpy: uv origin top-left (v = 0 is row 0), and the
+barycentric tiling pattern of fig. 12.20.
 
 nearest: texel (floor(u·W), floor(v·H)); bilinear: at uv·res - 0.5 with texel centres at
 (i + 0.5)/W (as Mitsuba's ``bitmap``); wrap modes act on integer texel indices:
@@ -7,6 +8,8 @@ repeat (i mod W), clamp (0..W-1), mirror (period 2W, reflected: W..2W-1 -> W-1..
 from __future__ import annotations
 
 import numpy as np
+
+from impl.scene import BARYCENTRIC_COLOURS
 
 
 def wrap_index(i: np.ndarray, size: int, mode: str) -> np.ndarray:
@@ -43,11 +46,33 @@ def sample(texels: np.ndarray, uv: np.ndarray, filter: str = "bilinear", wrap: s
     return top * (1 - fy) + bottom * fy
 
 
-def material_albedo_alpha(material, uv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """m_diff (*) texture RGB and alpha = opacity · texture alpha at uv (contract D)."""
+def barycentric_pattern(triangle: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """Fig. 12.20 colours (N, 3) of world points p (N, 3): the barycentric coordinates of p's
+    orthogonal projection onto the triangle's plane (least squares in the edge basis:
+    p - v1 = b2 (v2 - v1) + b3 (v3 - v1), b1 = 1 - b2 - b3), then the cell's colour from
+    BARYCENTRIC_COLOURS[parity of the floor sum < 0, 4 [b1 >= 0] + 2 [b2 >= 0] + [b3 >= 0]]."""
+    v1, v2, v3 = np.asarray(triangle, np.float64)
+    e1, e2 = v2 - v1, v3 - v1
+    d = np.asarray(p, np.float64) - v1
+    g11, g12, g22 = e1 @ e1, e1 @ e2, e2 @ e2
+    r1, r2 = d @ e1, d @ e2
+    det = g11 * g22 - g12 * g12
+    b2 = (g22 * r1 - g12 * r2) / det
+    b3 = (g11 * r2 - g12 * r1) / det
+    b = np.stack([1.0 - b2 - b3, b2, b3], axis=-1)
+    code = (b >= 0) @ np.array([4, 2, 1])
+    parity = (np.floor(b).sum(axis=-1) < 0).astype(np.int64)
+    return BARYCENTRIC_COLOURS[parity, code]
+
+
+def material_albedo_alpha(material, uv: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """m_diff (*) (texture RGB at uv, or the barycentric pattern at world points p) and
+    alpha = opacity · texture alpha (contract D)."""
     diffuse = np.asarray(material.diffuse, np.float64)
     n = uv.shape[:-1]
     tex = material.texture
+    if material.pattern is not None:
+        return barycentric_pattern(material.pattern.triangle, p) * diffuse, np.full(n, float(material.opacity))
     if tex is None:
         return np.broadcast_to(diffuse, n + (3,)).copy(), np.full(n, float(material.opacity))
     texel = sample(tex.texels, uv, tex.filter, tex.wrap)

@@ -2,7 +2,8 @@
 perspective-correct barycentrics of the hit, look up the texture, evaluate the lighting for the
 object's shading mode (15.4.10: flat = per-triangle values at the centroid with the face normal;
 Gouraud = interpolated v_diff / v_spec, eq. 15.16-15.18; Phong = the full model per fragment with
-the renormalised interpolated normal), apply fog (per vertex and interpolated for Gouraud, per
+the renormalised interpolated normal; m_diff times the texture or the barycentric pattern of
+fig. 12.20), apply fog (per vertex and interpolated for Gouraud, per
 fragment otherwise), clamp, and write or alpha-blend (``c = a src + (1 - a) dst``).
 Optionally also writes the G-buffer attributes of each fragment.
 """
@@ -13,7 +14,8 @@ import math
 import numpy as np
 from numba import njit
 
-from impl.render.raster import (O_DIFFUSE, O_HAS_UV, O_MIRRORED, O_OPACITY, O_SHADING,
+from impl.render.pattern import pattern_rgb
+from impl.render.raster import (O_DIFFUSE, O_HAS_UV, O_MIRRORED, O_OPACITY, O_PATTERN, O_SHADING,
                                 O_SHININESS, O_SPECULAR, O_TEX)
 from impl.render.shading import F_BACKGROUND, F_CLAMP, F_FOG, F_FOG_MODE, fog_at, lighting
 from impl.render.texture import sample_rgba
@@ -25,8 +27,9 @@ SHADING_MODES = {"flat": FLAT, "gouraud": GOURAUD, "phong": PHONG}
 @njit(cache=True, error_model="numpy")
 def shade_fragments(dense, frag_sample, frag_tri, frag_b1, frag_b2, blend, color, tris, tri_obj,
                     positions, normals, uvs, face_diff, face_spec, vert_diff, vert_spec, vert_fog,
-                    obj_int, obj_f, texels, tex_info, lights, frame, want_g, depth, obj_ids,
-                    tri_offset, g_depth, g_object_id, g_triangle_id, g_normal, g_geo, g_uv, g_albedo):
+                    obj_int, obj_f, texels, tex_info, patterns, pattern_colours, lights, frame,
+                    want_g, depth, obj_ids, tri_offset, g_depth, g_object_id, g_triangle_id,
+                    g_normal, g_geo, g_uv, g_albedo):
     """Shade fragment k (triangle ``frag_tri[k]``, barycentrics (1 - b1 - b2, b1, b2)) into
     ``color[s]``, s = ``frag_sample[k]`` (or s = k when ``dense``: the fragment arrays are then
     the flattened sample buffers, and samples with triangle -1 get the background colour and
@@ -62,10 +65,11 @@ def shade_fragments(dense, frag_sample, frag_tri, frag_b1, frag_b2, blend, color
         ia, ib, ic = tris[t, 0], tris[t, 1], tris[t, 2]
         mode = obj_int[obj, O_SHADING]
         tex = obj_int[obj, O_TEX]
+        patterned = obj_int[obj, O_PATTERN] != 0
         # only what this fragment needs is gathered (Gouraud without texture or G-buffer needs
         # neither the position nor the uv)
         px0 = py0 = pz0 = px = py = pz = 0.0
-        if mode != GOURAUD or want_g:
+        if mode != GOURAUD or want_g or patterned:
             px0, py0, pz0 = positions[ia, 0], positions[ia, 1], positions[ia, 2]
             px = b0 * px0 + b1 * positions[ib, 0] + b2 * positions[ic, 0]
             py = b0 * py0 + b1 * positions[ib, 1] + b2 * positions[ic, 1]
@@ -83,6 +87,8 @@ def shade_fragments(dense, frag_sample, frag_tri, frag_b1, frag_b2, blend, color
         if tex >= 0:
             sample_rgba(texels, tex_info, tex, u, v, rgba)
             alpha *= rgba[3]
+        elif patterned:
+            pattern_rgb(patterns, obj, px, py, pz, pattern_colours, rgba)
         nx = ny = nz = 0.0
         if mode == PHONG or want_g:
             nx = b0 * normals[ia, 0] + b1 * normals[ib, 0] + b2 * normals[ic, 0]
@@ -105,7 +111,7 @@ def shade_fragments(dense, frag_sample, frag_tri, frag_b1, frag_b2, blend, color
             lighting(px, py, pz, nx, ny, nz, obj_f[obj, O_SHININESS], lights, frame, vd, vs)
             fog = fog_at(px, py, pz, frame) if fog_on else 0.0
         for c in range(3):
-            m_diff = obj_f[obj, O_DIFFUSE + c] * (rgba[c] if tex >= 0 else 1.0)
+            m_diff = obj_f[obj, O_DIFFUSE + c] * (rgba[c] if tex >= 0 or patterned else 1.0)
             lit = vd[c] * m_diff + vs[c] * obj_f[obj, O_SPECULAR + c]
             lit += fog * (frame[F_FOG + c] - lit)
             if frame[F_CLAMP] != 0.0:

@@ -14,9 +14,10 @@ from impl.mesh.normals import face_normals
 from impl.render.camera import world_to_clip
 from impl.render.cull import CULL_MODES
 from impl.render.fragment import SHADING_MODES, shade_fragments
+from impl.render.pattern import BARYCENTRIC_COLOURS, barycentric_affine
 from impl.render.raster import (O_CULL, O_CUTOFF, O_DIFFUSE, O_HAS_UV, O_MIRRORED, O_OPACITY,
-                                O_SHADING, O_SHININESS, O_SPECULAR, O_TEX, OBJ_FLOAT_COLUMNS,
-                                OBJ_INT_COLUMNS, rasterize)
+                                O_PATTERN, O_SHADING, O_SHININESS, O_SPECULAR, O_TEX,
+                                OBJ_FLOAT_COLUMNS, OBJ_INT_COLUMNS, rasterize)
 from impl.render.shading import pack_frame, pack_lights, shade_points
 from impl.render.texture import pack_textures
 from impl.render.transform import model_to_world
@@ -49,6 +50,7 @@ class Frame:
     obj_f: np.ndarray              # (O, OBJ_FLOAT_COLUMNS) float64
     texels: np.ndarray
     tex_info: np.ndarray
+    patterns: np.ndarray           # (O, 4, 3) affine barycentric map of patterned objects (fig. 12.20)
     opaque: np.ndarray             # (F_opaque,) int64 triangle list in fixture order
     transparent: np.ndarray        # (F_transparent,) int64 in fixture order
     tri_used: np.ndarray = None    # (F,) uint8, set by the rasteriser: triangle drawn
@@ -76,6 +78,7 @@ def pack_frame_geometry(scene, order, view_clip) -> Frame:
     obj_f = np.zeros((len(order), OBJ_FLOAT_COLUMNS))
     tri_offset = np.zeros(len(order), np.int64)
     vert_range = np.zeros((len(order), 2), np.int64)
+    patterns = np.zeros((len(order), 4, 3))
     textures, tex_index = [], {}
     nv = nf = 0
     for o, k in enumerate(order):
@@ -111,6 +114,9 @@ def pack_frame_geometry(scene, order, view_clip) -> Frame:
         obj_int[o, O_HAS_UV] = obj.uvs is not None
         obj_int[o, O_SHADING] = SHADING_MODES[obj.shading]
         obj_int[o, O_MIRRORED] = mirrored
+        if mat.pattern is not None:
+            obj_int[o, O_PATTERN] = 1
+            patterns[o] = barycentric_affine(mat.pattern.triangle)
         obj_f[o, O_DIFFUSE:O_DIFFUSE + 3] = mat.diffuse
         obj_f[o, O_SPECULAR:O_SPECULAR + 3] = mat.specular
         obj_f[o, O_SHININESS] = mat.shininess
@@ -134,7 +140,7 @@ def pack_frame_geometry(scene, order, view_clip) -> Frame:
     texels, tex_info = pack_textures(textures)
     return Frame(np.asarray(order, np.int64), tri_offset, vert_range, cat("pos", 3), cat("nrm", 3),
                  cat("uv", 2), cat("clip", 4), cat("tris", 3, np.int32), tri_obj, obj_int, obj_f,
-                 texels, tex_info, triangles_of(np.flatnonzero(~transparent)),
+                 texels, tex_info, patterns, triangles_of(np.flatnonzero(~transparent)),
                  triangles_of(np.flatnonzero(transparent)))
 
 
@@ -189,7 +195,8 @@ def _shade(frame, lit, frags, color, blend, gbuf=None, dense_buf=None):
     depth = dense_buf.depth.reshape(-1) if gbuf is not None else np.zeros(0)
     shade_fragments(dense_buf is not None, *frags, blend, color, frame.tris, frame.tri_obj,
                     frame.positions, frame.normals, frame.uvs, *lit[:5], frame.obj_int, frame.obj_f,
-                    frame.texels, frame.tex_info, lit[5], lit[6], gbuf is not None, depth,
+                    frame.texels, frame.tex_info, frame.patterns, BARYCENTRIC_COLOURS, lit[5], lit[6],
+                    gbuf is not None, depth,
                     (frame.fixture_index + 1).astype(np.int32), frame.tri_offset.astype(np.int32),
                     g.depth, g.object_id, g.triangle_id, g.normal, g.geo_normal, g.uv, g.albedo)
 

@@ -26,8 +26,8 @@ from impl.render.clip import clip_homogeneous, outcode
 from impl.render.texture import sample_rgba
 
 # columns of the per-object integer table
-O_CULL, O_TEX, O_HAS_UV, O_SHADING, O_MIRRORED = 0, 1, 2, 3, 4
-OBJ_INT_COLUMNS = 5
+O_CULL, O_TEX, O_HAS_UV, O_SHADING, O_MIRRORED, O_PATTERN = 0, 1, 2, 3, 4, 5
+OBJ_INT_COLUMNS = 6
 # columns of the per-object float table
 O_DIFFUSE, O_SPECULAR, O_SHININESS, O_OPACITY, O_CUTOFF = 0, 3, 6, 7, 8
 OBJ_FLOAT_COLUMNS = 9

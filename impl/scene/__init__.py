@@ -6,8 +6,8 @@
 """
 from .errors import SceneError
 from .loader import list_fixtures, load_scene
-from .model import (Attenuation, Camera, Fog, Image, Light, Lighting, Material, Object, Pbr,
-                    Scene, Texture)
+from .model import (BARYCENTRIC_COLOURS, Attenuation, BarycentricPattern, Camera, Fog, Image, Light,
+                    Lighting, Material, Object, Pbr, Scene, Texture)
 
-__all__ = ["Attenuation", "Camera", "Fog", "Image", "Light", "Lighting", "Material", "Object",
+__all__ = ["BARYCENTRIC_COLOURS", "Attenuation", "BarycentricPattern", "Camera", "Fog", "Image", "Light", "Lighting", "Material", "Object",
            "Pbr", "Scene", "SceneError", "Texture", "list_fixtures", "load_scene"]

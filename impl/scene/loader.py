@@ -98,7 +98,7 @@ def fixture_hash(data: bytes, ctx: Context) -> str:
 def check_pbr(ck: Checker, scene: Scene) -> None:
     """A [pbr] scene must be something Mitsuba's stock integrators render as the book's Lambert
     model: no clamping, specular, fog, linear or missing distance attenuation, transparency,
-    alpha test, and no shadows (one convex object, since Mitsuba always traces shadows)."""
+    alpha test, pattern, and no shadows (one convex object, since Mitsuba always traces shadows)."""
     why = "Mitsuba's stock integrators cannot represent it"
     if scene.lighting.clamp:
         ck.fail("lighting.clamp", "clamp = false in a [pbr] scene", True,
@@ -120,7 +120,8 @@ def check_pbr(ck: Checker, scene: Scene) -> None:
     m = obj.material
     checks = [("specular", np.any(m.specular != 0), m.specular.tolist(), "m_spec = [0, 0, 0] (Lambert only)"),
               ("opacity", m.opacity < 1, m.opacity, "opacity = 1"),
-              ("alpha_cutoff", m.alpha_cutoff > 0, m.alpha_cutoff, "alpha_cutoff = 0")]
+              ("alpha_cutoff", m.alpha_cutoff > 0, m.alpha_cutoff, "alpha_cutoff = 0"),
+              ("pattern", m.pattern is not None, "a pattern table", "no pattern")]
     for name, bad, got, want in checks:
         if bad:
             ck.fail(f"objects[0].material.{name}", f"{want} in a [pbr] scene", got,

@@ -73,16 +73,42 @@ class Texture:
     wrap: TextureWrap = "repeat"
 
 
+# Fig. 12.20: colours of the barycentric tiling pattern, indexed [cell parity, sign code].
+# sign code = 4 [b1 >= 0] + 2 [b2 >= 0] + [b3 >= 0] (code 0, all three negative, cannot occur as
+# b1 + b2 + b3 = 1); parity 1 where floor(b1) + floor(b2) + floor(b3) < 0 (it is then -1: the
+# copies of the triangle turned by 180 degrees, drawn at 60 %), else 0 (the upright copies).
+_SIGN_COLOURS = np.array([[0.0, 0.0, 0.0],                            # (-, -, -): impossible
+                          [0.2, 0.3, 1.0], [0.1, 0.9, 0.2], [0.1, 0.9, 0.9],   # (-,-,+) (-,+,-) (-,+,+)
+                          [1.0, 0.2, 0.2], [1.0, 0.3, 1.0], [1.0, 0.9, 0.1],   # (+,-,-) (+,-,+) (+,+,-)
+                          [1.0, 1.0, 1.0]])                           # (+, +, +): the triangle's side
+BARYCENTRIC_COLOURS = np.stack([_SIGN_COLOURS, 0.6 * _SIGN_COLOURS])
+
+
+@dataclass(frozen=True)
+class BarycentricPattern:
+    """material.pattern (fig. 12.20): m_diff is multiplied by the colour of the cell of the
+    plane's tiling by copies of ``triangle`` that holds the shaded point.
+
+    The point's barycentric coordinates (b1, b2, b3) are taken with respect to ``triangle``
+    after projecting the point onto the triangle's plane (eq. 12.24); the cell's colour is
+    ``BARYCENTRIC_COLOURS[parity, sign code]`` (see the table's comment): the signs tell the
+    seven regions of fig. 12.20, the parity of floor(b1) + floor(b2) + floor(b3) alternates
+    between neighbouring triangle-sized cells."""
+    triangle: np.ndarray              # (3, 3) world-space v1, v2, v3 (rows)
+
+
 @dataclass(frozen=True)
 class Material:
     """Material of the standard lighting model (15.4): m_diff (= m_amb, 15.8.2),
-    m_spec, m_gls, opacity (alpha blending) and alpha_cutoff (alpha test, 15.10)."""
-    diffuse: np.ndarray               # (3,) m_diff; multiplied by the texture when present
+    m_spec, m_gls, opacity (alpha blending) and alpha_cutoff (alpha test, 15.10); at most one
+    of texture and pattern."""
+    diffuse: np.ndarray               # (3,) m_diff; multiplied by the texture or pattern colour
     specular: np.ndarray              # (3,) m_spec
     shininess: float                  # m_gls
     texture: Texture | None = None
     opacity: float = 1.0              # < 1: blended "alpha*src + (1-alpha)*dst", no depth write
     alpha_cutoff: float = 0.0         # fragments with alpha < cutoff are discarded (alpha test)
+    pattern: BarycentricPattern | None = None
 
 
 @dataclass(frozen=True)

@@ -17,7 +17,7 @@ from impl.mesh.trimesh import TriMesh
 from impl.mesh.weld import weld
 
 from .files import resolve_inside
-from .model import Material, Object, Texture
+from .model import BarycentricPattern, Material, Object, Texture
 from .schema import Checker
 from .sections import parse_orientation
 from .textures import BUILTINS, builtin, read_texture
@@ -31,7 +31,8 @@ OBJECT_KEYS = {"name", "group", "mesh", "params", "file", "vertices", "indices",
                "vertex_normals", "normals", "weld", "position", "orientation", "quaternion",
                "scale", "shading", "cull", "array", "material"}
 MATERIAL_KEYS = {"diffuse", "specular", "shininess", "texture", "texture_filter", "texture_wrap",
-                 "opacity", "alpha_cutoff"}
+                 "opacity", "alpha_cutoff", "pattern"}
+PATTERN_KEYS = {"type", "triangle"}
 # keys that only apply to some mesh kinds
 KIND_KEYS = {"params": GENERATOR_NAMES, "file": ("file",), "vertices": INLINE_KINDS,
              "indices": INLINE_KINDS, "uvs": INLINE_KINDS, "vertex_normals": INLINE_KINDS}
@@ -239,7 +240,32 @@ def parse_material(ctx: Context, key: str, value) -> Material:
             if name in t:
                 ck.fail(f"{key}.{name}", f"no {name} without a texture", t[name],
                         'Add texture = "builtin:checker" (or a file) or remove it.')
-    return Material(diffuse, specular, shininess, texture, opacity, alpha_cutoff)
+    pattern = None
+    if "pattern" in t:
+        if texture is not None:
+            ck.fail(f"{key}.pattern", "a texture or a pattern, not both", t["pattern"],
+                    "Remove texture or pattern: both would multiply m_diff.")
+        pattern = parse_pattern(ck, f"{key}.pattern", t["pattern"])
+    return Material(diffuse, specular, shininess, texture, opacity, alpha_cutoff, pattern)
+
+
+def parse_pattern(ck: Checker, key: str, value) -> BarycentricPattern:
+    """material.pattern = { type = "barycentric", triangle = [[x, y, z], x 3] } (fig. 12.20):
+    the world-space triangle whose barycentric coordinates colour the surface."""
+    t = ck.table(key, value, PATTERN_KEYS)
+    ck.choice(f"{key}.type", ck.require(t, key, "type", '"barycentric"', 'Add type = "barycentric".'),
+              ("barycentric",))
+    triangle = ck.rows(f"{key}.triangle", ck.require(t, key, "triangle", "three [x, y, z] vertices",
+                                                     "Add triangle = [[x, y, z], [x, y, z], [x, y, z]]."), 3)
+    if len(triangle) != 3:
+        ck.fail(f"{key}.triangle", "exactly three [x, y, z] vertices", t["triangle"],
+                "Give the triangle's three world-space vertices v1, v2, v3.")
+    double_area = np.linalg.norm(np.cross(triangle[1] - triangle[0], triangle[2] - triangle[0]))
+    if not double_area > 1e-9 * max(float(np.abs(triangle).max()) ** 2, 1e-300):
+        ck.fail(f"{key}.triangle", "a triangle of non-zero area", t["triangle"],
+                "Move a vertex off the line through the other two: barycentric coordinates of a "
+                "degenerate triangle are undefined (12.6.3).")
+    return BarycentricPattern(triangle)
 
 
 def load_texture(ctx: Context, key: str, value) -> tuple[Path, np.ndarray]:

@@ -23,7 +23,7 @@ def shade_hits(scene, built, hits):
     for k in np.unique(hits.obj[hits.valid]):
         sel = np.flatnonzero(hits.obj == k)
         obj = scene.objects[k]
-        m_diff, a = material_albedo_alpha(obj.material, hits.uv[sel])
+        m_diff, a = material_albedo_alpha(obj.material, hits.uv[sel], hits.p[sel])
         color[sel] = shade_object(scene, built.meshes[k], obj, hits.p[sel], hits.sh_n[sel],
                                   hits.prim[sel], m_diff)
         alpha[sel] = a

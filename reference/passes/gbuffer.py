@@ -20,7 +20,8 @@ def render_gbuffer(scene, built, be=None) -> dict[str, np.ndarray]:
     albedo = np.zeros((len(valid), 3))
     for k in np.unique(hits.obj[valid]):
         sel = hits.obj == k
-        albedo[sel], _ = material_albedo_alpha(scene.objects[k].material, hits.uv[sel])
+        albedo[sel], _ = material_albedo_alpha(scene.objects[k].material, hits.uv[sel],
+                                               hits.p[sel])
     z = np.where(valid, built.camera.camera_z(hits.p), np.inf)
     zero = ~valid[:, None]
     out = {

@@ -66,7 +66,7 @@ def bare_pass(obj, scene):
     zx, zy = zoom_xy(FOV, size, size)
     vc = view_matrix(eye, basis) @ clip_matrix(zx, zy, 0.1, 100.0)
     clip = model_to_world(obj, vc)[2]
-    obj_int = np.array([[1, -1, 0, 1, 0]], np.int64)
+    obj_int = np.array([[1, -1, 0, 1, 0, 0]], np.int64)
     obj_f = np.zeros((1, 9))
     obj_f[0, 7] = 1.0
     texels, info = pack_textures([])

@@ -20,6 +20,8 @@ BASE = {
 TRI = BASE["objects"]
 DIRECTIONAL = '[[lights]]\ntype = "directional"\ndirection = [0, 0, 1]\n'
 PBR = "[pbr]\n[lighting]\nclamp = false\n"
+PATTERN = 'material = {{ pattern = {{ type = "{type}", triangle = {tri} }} }}\n'
+PTRI = "[[0, 0, 0], [0, 1, 0], [1, 0, 0]]"
 POINT_SQ = '[[lights]]\ntype = "point"\nposition = [0, 2, -2]\nattenuation = { model = "inverse_square" }\n'
 
 
@@ -195,6 +197,20 @@ CASES = [
      "objects[0].material.texture_filter", "Add texture ="),
     ("unknown_builtin", dict(objects=TRI + 'material = { texture = "builtin:quadrant" }\n'),
      "objects[0].material.texture", 'Did you mean "builtin:quadrants"'),
+    ("pattern_unknown_type", dict(objects=TRI + PATTERN.format(type="checker", tri=PTRI)),
+     "objects[0].material.pattern.type", '"barycentric"'),
+    ("pattern_without_type", dict(objects=TRI + f"material = {{ pattern = {{ triangle = {PTRI} }} }}\n"),
+     "objects[0].material.pattern.type", 'Add type = "barycentric"'),
+    ("pattern_two_vertices", dict(objects=TRI + PATTERN.format(type="barycentric", tri="[[0, 0, 0], [1, 0, 0]]")),
+     "objects[0].material.pattern.triangle", "three world-space vertices"),
+    ("pattern_degenerate", dict(objects=TRI + PATTERN.format(type="barycentric",
+                                                             tri="[[0, 0, 0], [1, 1, 1], [2, 2, 2]]")),
+     "objects[0].material.pattern.triangle", "degenerate triangle are undefined"),
+    ("pattern_and_texture", dict(objects=TRI + 'material = { texture = "builtin:checker", pattern = '
+                                 f'{{ type = "barycentric", triangle = {PTRI} }} }}\n'),
+     "objects[0].material.pattern", "Remove texture or pattern"),
+    ("pbr_pattern", dict(objects=TRI + PATTERN.format(type="barycentric", tri=PTRI), lights=POINT_SQ,
+                         extra=PBR), "objects[0].material.pattern", "Mitsuba's stock integrators cannot represent it"),
     ("compare_not_table", dict(scene="compare = 3\n[scene]\nchapter = 15\n"), "compare", "[compare]"),
     ("pbr_clamped", dict(extra="[pbr]\n"), "lighting.clamp", "Mitsuba does not clamp"),
     ("pbr_max_depth_one", dict(extra="[pbr]\nmax_depth = 1\n"), "pbr.max_depth", "max_depth >= 2"),

@@ -267,3 +267,19 @@ def test_attenuation_and_spot_cone_follow_15_4_7():
     angles = np.radians([0, 10, 20, 30, 40])
     to_point = np.stack([np.sin(angles), np.zeros(5), np.cos(angles)], -1)
     np.testing.assert_allclose(spot_cone(light, to_point), [1, 1, 0.5, 0, 0], atol=1e-9)
+
+
+def test_barycentric_pattern_colours_each_kind_of_cell():
+    """Fig. 12.20 in reference's own formula (least squares in the edge basis): the centroids
+    of the triangle, of upright and turned copies and of the vertex regions get the table's
+    colour, also when lifted off the plane (orthogonal projection)."""
+    from impl.scene import BARYCENTRIC_COLOURS
+    from reference.texture import barycentric_pattern
+    tri = np.array([[-1.0, 0.5, -0.6], [-0.2, 0.1, 1.0], [1.2, -0.3, -0.4]])
+    cells = [((1 / 3, 1 / 3, 1 / 3), 7, 0), ((2 / 3, 2 / 3, -1 / 3), 6, 1), ((-1 / 3, 2 / 3, 2 / 3), 3, 1),
+             ((7 / 3, -2 / 3, -2 / 3), 4, 0), ((-2 / 3, 7 / 3, -2 / 3), 2, 0), ((-1 / 3, -1 / 3, 5 / 3), 1, 1),
+             ((4 / 3, -2 / 3, 1 / 3), 5, 0)]
+    b = np.array([c[0] for c in cells])
+    points = b @ tri + 2.0 * np.cross(tri[1] - tri[0], tri[2] - tri[0])
+    expected = np.array([BARYCENTRIC_COLOURS[parity, code] for _, code, parity in cells])
+    np.testing.assert_array_equal(barycentric_pattern(tri, points), expected)
