@@ -13,7 +13,8 @@
    anything (every candidate leaves one side empty).
 
 Queries: frustum culling (a child is skipped when the frustum's 8 corners are all strictly on
-the other side of the plane) and back-to-front object order from an eye point.
+the other side of the plane), back-to-front object order from an eye point, and point location
+(the leaf of a point and the nodes on its path).
 """
 from __future__ import annotations
 
@@ -150,6 +151,27 @@ class ObjectBSP:
                 if child >= 0:
                     stack.append((child, path + [(k, side)]))
         return out
+
+    def descend(self, points) -> tuple[np.ndarray, np.ndarray]:
+        """Point location (16.5): ``(leaf, visited)`` for points (N, 3): the leaf node each point
+        falls in (front = ``p . n >= d``) and the (N, node_count) mask of the nodes on its path.
+        The region of node k (fig. 16.9) is the set of points whose path visits k."""
+        points = np.asarray(points, float).reshape(-1, 3)
+        visited = np.zeros((len(points), self.node_count), bool)
+        current = np.zeros(len(points), int)
+        active = np.arange(len(points)) if self.nodes else np.zeros(0, int)
+        normal = np.array([n.normal for n in self.nodes], int)
+        d = np.array([n.d for n in self.nodes])
+        front = np.array([n.front for n in self.nodes], int)
+        back = np.array([n.back for n in self.nodes], int)
+        while len(active):
+            k = current[active]
+            visited[active, k] = True
+            inner = normal[k] >= 0
+            active, k = active[inner], k[inner]
+            in_front = np.einsum("ij,ij->i", points[active], self.normals[normal[k]]) >= d[k]
+            current[active] = np.where(in_front, front[k], back[k])
+        return current, visited
 
     def frustum_query(self, view: View, exact: bool = False) -> tuple[np.ndarray, int]:
         """Potentially visible objects and the number of nodes visited (16.5 traversal)."""

@@ -15,8 +15,10 @@ from impl.geometry import intersect_rays_triangles
 from impl.render import render
 from impl.scene import load_scene
 from impl.visibility import build_triangle_bsp, classify_boxes, select_objects, view_from_camera
-from impl.visibility.bounds import object_boxes, world_vertices
+from impl.visibility.bounds import object_boxes, object_rotations, world_vertices
+from impl.visibility.debug import bsp_region_map
 from impl.visibility.frustum import ACCEPTED, CLIPPED, CLIPPED_AWAY, REJECTED
+from impl.visibility.object_bsp import ObjectBSP
 from impl.visibility.pvs import sample_ids
 from impl.visibility.quadtree import Quadtree
 
@@ -194,6 +196,53 @@ def test_bsp_map_point_location_and_painters_order():
         hit = hit[np.argsort(-t[hit])]                       # farthest first
         strictly = np.diff(t[hit]) < -1e-9                     # coplanar ties (wall bottoms on
         assert np.all(np.diff(rank[hit])[strictly] > 0)        # the floor) may go either way
+
+
+def test_bsp_map_regions_of_fig_16_9():
+    """Point location partitions the slice into the leaves' regions; the region of an inner
+    node (highlighted, fig. 16.9) is the disjoint union of its children's, and every point in
+    it lies on the recorded side of each plane on the path to that node."""
+    sc = scene("ch16_bsp_map")
+    rotations = object_rotations(sc.objects)
+    bsp = ObjectBSP([world_vertices(o, r) for o, r in zip(sc.objects, rotations)], frames=list(rotations),
+                    max_objects=1)
+    nodes = bsp.nodes
+    inner = [k for k, n in enumerate(nodes) if n.normal >= 0 and k > 0]
+    node = inner[1]                                    # an inner node below the root's children
+    plain, _ = bsp_region_map(bsp, size=96)
+    image, leaf = bsp_region_map(bsp, size=96, highlight_node=node)
+    assert all(nodes[k].normal < 0 for k in np.unique(leaf))
+    assert len(np.unique(leaf)) >= 6
+
+    size, lo, hi = 96, bsp.box_min.min(0), bsp.box_max.max(0)
+    span = max(hi[0] - lo[0], hi[2] - lo[2])
+    c = (np.arange(size) + 0.5) / size * span
+    x, z = np.meshgrid(lo[0] + c, lo[2] + span - c)
+    points = np.stack([x, np.full_like(x, 0.5 * (lo[1] + hi[1])), z], -1).reshape(-1, 3)
+    _, visited = bsp.descend(points)
+    region = visited[:, node]
+    front, back = visited[:, nodes[node].front], visited[:, nodes[node].back]
+    np.testing.assert_array_equal(region, front | back)
+    assert not np.any(front & back) and front.any() and back.any()
+    np.testing.assert_array_equal(np.any(image != plain, axis=-1).reshape(-1), region)
+
+    path = next(p for p in _node_paths(nodes) if p[-1][0] == node)[:-1]
+    for k, side in path:
+        dist = points[region] @ bsp.normals[nodes[k].normal] - nodes[k].d
+        assert np.all(dist >= 0) if side == "front" else np.all(dist < 0)
+
+
+def _node_paths(nodes):
+    """(node, side) paths from the root to every node, the node itself last with side ''."""
+    out, stack = [], [[(0, "")]]
+    while stack:
+        path = stack.pop()
+        out.append(path)
+        k = path[-1][0]
+        if nodes[k].normal >= 0:
+            for child, side in ((nodes[k].front, "front"), (nodes[k].back, "back")):
+                stack.append(path[:-1] + [(k, side), (child, "")])
+    return out
 
 
 # -- portals (16.6.2) -------------------------------------------------------------------------

@@ -309,6 +309,29 @@ def test_object_bsp_score_prefers_zero_split_balanced_planes():
             assert np.all(proj >= 0) if side == "front" else np.all(proj <= 0)
 
 
+def test_object_bsp_point_location():
+    """descend finds the leaf holding each box's centre (the box is stored there, max_objects
+    = 1 and no splits) and records the root on every path; points on a plane go to the front."""
+    boxes = [np.array([[x, 0, 0], [x + 1, 1, 1]], float) for x in (0, 2, 4, 6)]
+    bsp = ObjectBSP(boxes, max_objects=1)
+    leaf, visited = bsp.descend([b.mean(0) for b in boxes])
+    assert [bsp.nodes[k].objects.tolist() for k in leaf] == [[0], [1], [2], [3]]
+    assert visited[:, 0].all() and visited.sum(1).tolist() == [3, 3, 3, 3]
+    root = bsp.nodes[0]
+    on_plane = np.zeros(3)
+    on_plane[root.normal] = root.d
+    assert bsp.descend(on_plane)[1][0, root.front]
+    leaf, visited = ObjectBSP([]).descend(np.zeros((2, 3)))     # one empty leaf: the root
+    assert leaf.tolist() == [0, 0] and visited.shape == (2, 1) and visited.all()
+
+
+def test_bsp_region_map_rejects_a_missing_node():
+    from impl.visibility.debug import bsp_region_map
+    bsp = ObjectBSP([np.array([[x, 0, 0], [x + 1, 1, 1]], float) for x in (0, 2)], max_objects=1)
+    with pytest.raises(ValueError, match=r"highlight_node in \[0, 3\)"):
+        bsp_region_map(bsp, size=8, highlight_node=3)
+
+
 def test_object_bsp_frustum_query_and_painters_order():
     lo, hi = city(16, seed=6)
     verts = [np.stack([a, b]) for a, b in zip(lo, hi)]
