@@ -1,5 +1,6 @@
 """The chapter 15 pipeline (listing 15.1) for a loaded scene: model -> world -> camera -> clip
-(15.3, 15.8.1), per-object culling, clipping and rasterisation (15.9-15.10), deferred shading of
+(15.3, 15.8.1; packed by :mod:`impl.render.frame`), per-object culling, clipping and
+rasterisation (15.9-15.10), vertex / centroid lighting of what was drawn, deferred shading of
 the opaque samples, then the transparent objects forward-shaded and blended in fixture order,
 NxN supersampling resolved with a box filter, and the G-buffer at pixel centres (contract E).
 """
@@ -12,15 +13,11 @@ import numpy as np
 
 from impl.mesh.normals import face_normals
 from impl.render.camera import world_to_clip
-from impl.render.cull import CULL_MODES
-from impl.render.fragment import SHADING_MODES, shade_fragments
-from impl.render.pattern import BARYCENTRIC_COLOURS, barycentric_affine
-from impl.render.raster import (O_CULL, O_CUTOFF, O_DIFFUSE, O_HAS_UV, O_MIRRORED, O_OPACITY,
-                                O_PATTERN, O_SHADING, O_SHININESS, O_SPECULAR, O_TEX,
-                                OBJ_FLOAT_COLUMNS, OBJ_INT_COLUMNS, rasterize)
+from impl.render.fragment import FLAT, GOURAUD, shade_fragments
+from impl.render.frame import pack_frame_geometry
+from impl.render.pattern import BARYCENTRIC_COLOURS
+from impl.render.raster import O_SHADING, O_SHININESS, rasterize
 from impl.render.shading import pack_frame, pack_lights, shade_points
-from impl.render.texture import pack_textures
-from impl.render.transform import model_to_world
 
 MAX_SSAA = 8
 MAX_SAMPLES = 1 << 27   # ~134 M samples (about 4 GB of sample buffers)
@@ -32,116 +29,6 @@ class RenderResult:
     color: np.ndarray
     gbuffer: dict[str, np.ndarray]
     stats: dict = field(default_factory=dict)
-
-
-@dataclass
-class Frame:
-    """The submitted objects of one frame, packed into flat arrays for the compiled kernels."""
-    fixture_index: np.ndarray      # (O,) index of each packed object in scene.objects
-    tri_offset: np.ndarray         # (O,) first packed triangle of each object
-    vert_range: np.ndarray         # (O, 2) packed vertex range [start, stop) of each object
-    positions: np.ndarray          # (V, 3) world
-    normals: np.ndarray            # (V, 3) world unit shading normals (face normals if none)
-    uvs: np.ndarray                # (V, 2)
-    clip: np.ndarray               # (V, 4)
-    tris: np.ndarray               # (F, 3) int32, winding reversed for mirrored objects
-    tri_obj: np.ndarray            # (F,) int32 packed object of each triangle
-    obj_int: np.ndarray            # (O, OBJ_INT_COLUMNS) int64
-    obj_f: np.ndarray              # (O, OBJ_FLOAT_COLUMNS) float64
-    texels: np.ndarray
-    tex_info: np.ndarray
-    patterns: np.ndarray           # (O, 4, 3) affine barycentric map of patterned objects (fig. 12.20)
-    opaque: np.ndarray             # (F_opaque,) int64 triangle list in fixture order
-    transparent: np.ndarray        # (F_transparent,) int64 in fixture order
-    tri_used: np.ndarray = None    # (F,) uint8, set by the rasteriser: triangle drawn
-    vert_used: np.ndarray = None   # (V,) uint8, set by the rasteriser: vertex of a drawn triangle
-
-    def __post_init__(self):
-        self.tri_used = np.zeros(len(self.tris), np.uint8)
-        self.vert_used = np.zeros(len(self.positions), np.uint8)
-
-
-def _check_indices(obj):
-    idx = np.asarray(obj.indices)
-    nv = len(obj.positions)
-    if idx.ndim != 2 or idx.shape[1] != 3 or (idx.size and (idx.min() < 0 or idx.max() >= nv)):
-        raise ValueError(f"object {obj.name!r}: expected (F, 3) indices in [0, {nv}), got shape "
-                         f"{idx.shape}" + (f" with range [{idx.min()}, {idx.max()}]" if idx.size else "")
-                         + "; fix the mesh's index list")
-    return idx.astype(np.int32, copy=False)
-
-
-def pack_frame_geometry(scene, order, view_clip) -> Frame:
-    """Transform and pack the objects ``order`` (fixture indices) of ``scene``."""
-    parts = {k: [] for k in ("pos", "nrm", "uv", "clip", "tris", "tri_obj")}
-    obj_int = np.zeros((len(order), OBJ_INT_COLUMNS), np.int64)
-    obj_f = np.zeros((len(order), OBJ_FLOAT_COLUMNS))
-    tri_offset = np.zeros(len(order), np.int64)
-    vert_range = np.zeros((len(order), 2), np.int64)
-    patterns = np.zeros((len(order), 4, 3))
-    textures, tex_index = [], {}
-    nv = nf = 0
-    for o, k in enumerate(order):
-        obj = scene.objects[k]
-        idx = _check_indices(obj)
-        pos, nrm, clip, mirrored = model_to_world(obj, view_clip)
-        if mirrored:
-            idx = idx[:, [0, 2, 1]]
-        uv = np.zeros((len(pos), 2)) if obj.uvs is None else np.asarray(obj.uvs, np.float64)
-        if nrm is None:  # detach: every corner its own vertex with the face normal (contract D)
-            flat = idx.reshape(-1)
-            nrm = np.repeat(face_normals(pos, idx), 3, axis=0)
-            pos, clip, uv = pos[flat], clip[flat], uv[flat]
-            idx = np.arange(len(flat), dtype=np.int32).reshape(-1, 3)
-        parts["pos"].append(pos)
-        parts["nrm"].append(nrm)
-        parts["uv"].append(uv)
-        parts["clip"].append(clip)
-        parts["tris"].append(idx + nv if nv else idx)
-        parts["tri_obj"].append(np.full(len(idx), o, np.int32))
-        tri_offset[o] = nf
-        vert_range[o] = nv, nv + len(pos)
-        nv += len(pos)
-        nf += len(idx)
-        mat = obj.material
-        tex = -1
-        if mat.texture is not None:
-            tex = tex_index.setdefault(id(mat.texture), len(textures))
-            if tex == len(textures):
-                textures.append(mat.texture)
-        obj_int[o, O_CULL] = CULL_MODES[obj.cull]
-        obj_int[o, O_TEX] = tex
-        obj_int[o, O_HAS_UV] = obj.uvs is not None
-        obj_int[o, O_SHADING] = SHADING_MODES[obj.shading]
-        obj_int[o, O_MIRRORED] = mirrored
-        if mat.pattern is not None:
-            obj_int[o, O_PATTERN] = 1
-            patterns[o] = barycentric_affine(mat.pattern.triangle)
-        obj_f[o, O_DIFFUSE:O_DIFFUSE + 3] = mat.diffuse
-        obj_f[o, O_SPECULAR:O_SPECULAR + 3] = mat.specular
-        obj_f[o, O_SHININESS] = mat.shininess
-        obj_f[o, O_OPACITY] = mat.opacity
-        obj_f[o, O_CUTOFF] = mat.alpha_cutoff
-
-    def cat(key, width, dtype=np.float64):
-        if not parts[key]:
-            return np.zeros((0, width) if width else 0, dtype)
-        joined = parts[key][0] if len(parts[key]) == 1 else np.concatenate(parts[key])
-        return np.ascontiguousarray(joined, dtype=dtype)
-
-    tri_obj = cat("tri_obj", 0, np.int32)
-    ends = np.append(tri_offset[1:], nf)
-
-    def triangles_of(objs):
-        return np.concatenate([np.arange(tri_offset[o], ends[o], dtype=np.int64) for o in objs]) \
-            if len(objs) else np.zeros(0, np.int64)
-
-    transparent = obj_f[:, O_OPACITY] < 1.0
-    texels, tex_info = pack_textures(textures)
-    return Frame(np.asarray(order, np.int64), tri_offset, vert_range, cat("pos", 3), cat("nrm", 3),
-                 cat("uv", 2), cat("clip", 4), cat("tris", 3, np.int32), tri_obj, obj_int, obj_f,
-                 texels, tex_info, patterns, triangles_of(np.flatnonzero(~transparent)),
-                 triangles_of(np.flatnonzero(transparent)))
 
 
 def _select(scene, objects, stats):
@@ -222,28 +109,28 @@ class _GBuffer:
 
 def _vertex_and_face_lighting(frame, lights, consts):
     """Gouraud: v_diff, v_spec, fog at the vertices of Gouraud objects; flat: the same at the
-    centroids of the triangles of flat objects (with the face normal). Only vertices and
-    triangles the rasteriser drew are lit; everything else stays 0."""
-    nv, nf = len(frame.positions), len(frame.tris)
+    centroids of the triangles of flat objects (with the face normal). One compiled call each,
+    with every point's own m_gls; only vertices and triangles the rasteriser drew are lit,
+    everything else is left unset (never read)."""
+    mode, gls = frame.obj_int[:, O_SHADING], frame.obj_f[:, O_SHININESS]
+    vert_obj = np.repeat(np.arange(len(mode)), frame.vert_range[:, 1] - frame.vert_range[:, 0])
+    tri_obj = frame.tri_obj
     vert = [np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1)]
     face = [np.zeros((1, 3)), np.zeros((1, 3))]
-    for o, mode in enumerate(frame.obj_int[:, O_SHADING]):
-        gls = frame.obj_f[o, O_SHININESS]
-        if mode == SHADING_MODES["gouraud"]:
-            if len(vert[2]) != nv:  # unlit vertices are never read (no drawn triangle uses them)
-                vert = [np.empty((nv, 3)), np.empty((nv, 3)), np.empty(nv)]
-            v0, v1 = frame.vert_range[o]
-            shade_points(frame.positions[v0:v1], frame.normals[v0:v1], gls, lights, consts,
-                         frame.vert_used[v0:v1], out=(vert[0][v0:v1], vert[1][v0:v1], vert[2][v0:v1]))
-        elif mode == SHADING_MODES["flat"]:
-            if len(face[0]) != nf:
-                face = [np.empty((nf, 3)), np.empty((nf, 3))]
-            t0 = frame.tri_offset[o]
-            t1 = frame.tri_offset[o + 1] if o + 1 < len(frame.tri_offset) else nf
-            tris = frame.tris[t0:t1]
-            shade_points(frame.positions[tris].mean(axis=1), face_normals(frame.positions, tris), gls,
-                         lights, consts, frame.tri_used[t0:t1],
-                         out=(face[0][t0:t1], face[1][t0:t1], np.empty(t1 - t0)))
+    gouraud = mode[vert_obj] == GOURAUD
+    if gouraud.any():
+        nv = len(frame.positions)
+        vert = [np.empty((nv, 3)), np.empty((nv, 3)), np.empty(nv)]
+        shade_points(frame.positions, frame.normals, gls[vert_obj], lights, consts,
+                     frame.vert_used * gouraud, out=tuple(vert))
+    flat = np.flatnonzero((mode[tri_obj] == FLAT) & (frame.tri_used != 0))
+    if len(flat):
+        nf = len(frame.tris)
+        face = [np.empty((nf, 3)), np.empty((nf, 3))]
+        tris = frame.tris[flat]
+        diff, spec, _ = shade_points(frame.positions[tris].mean(axis=1), face_normals(frame.positions, tris),
+                                     gls[tri_obj[flat]], lights, consts)
+        face[0][flat], face[1][flat] = diff, spec
     return face[0], face[1], vert[0], vert[1], vert[2]
 
 

@@ -174,8 +174,8 @@ def fog_at(px, py, pz, frame):
 
 @njit(cache=True, error_model="numpy")
 def light_points(points, normals, shininess, lights, frame, mask, out_diff, out_spec, out_fog):
-    """v_diff, v_spec and fog density at many points (Gouraud vertices, flat-shaded centroids)
-    of one material (m_gls = ``shininess``); points with ``mask[k] == 0`` are skipped (an empty
+    """v_diff, v_spec and fog density at many points (Gouraud vertices, flat-shaded centroids),
+    point k with m_gls = ``shininess[k]``; points with ``mask[k] == 0`` are skipped (an empty
     mask means all)."""
     d = np.empty(3)
     s = np.empty(3)
@@ -184,23 +184,24 @@ def light_points(points, normals, shininess, lights, frame, mask, out_diff, out_
         if use_mask and mask[k] == 0:
             continue
         lighting(points[k, 0], points[k, 1], points[k, 2], normals[k, 0], normals[k, 1],
-                 normals[k, 2], shininess, lights, frame, d, s)
+                 normals[k, 2], shininess[k], lights, frame, d, s)
         out_diff[k, 0], out_diff[k, 1], out_diff[k, 2] = d[0], d[1], d[2]
         out_spec[k, 0], out_spec[k, 1], out_spec[k, 2] = s[0], s[1], s[2]
         out_fog[k] = fog_at(points[k, 0], points[k, 1], points[k, 2], frame)
 
 
-def shade_points(points, normals, shininess: float, lights, frame, mask=None, out=None):
-    """(v_diff, v_spec, fog) arrays for (N,3) points and unit normals of one material; see
-    ``light_points`` (``mask``: uint8 (N,), 0 = skip, left as they were in the outputs;
-    ``out``: three arrays to write into, default new zeroed ones)."""
+def shade_points(points, normals, shininess, lights, frame, mask=None, out=None):
+    """(v_diff, v_spec, fog) arrays for (N,3) points and unit normals; ``shininess`` = m_gls, one
+    number or one per point; see ``light_points`` (``mask``: uint8 (N,), 0 = skip, left as they
+    were in the outputs; ``out``: three arrays to write into, default new zeroed ones)."""
     points = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
     normals = np.ascontiguousarray(normals, dtype=np.float64).reshape(-1, 3)
     n = len(points)
     if out is None:
         out = (np.zeros((n, 3)), np.zeros((n, 3)), np.zeros(n))
     mask = np.zeros(0, np.uint8) if mask is None else np.ascontiguousarray(mask, dtype=np.uint8)
-    light_points(points, normals, float(shininess),
+    gls = np.ascontiguousarray(np.broadcast_to(np.asarray(shininess, dtype=np.float64), (n,)))
+    light_points(points, normals, gls,
                  np.ascontiguousarray(lights, dtype=np.float64).reshape(-1, LIGHT_COLUMNS),
                  np.asarray(frame, dtype=np.float64), mask, *out)
     return out

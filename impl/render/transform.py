@@ -6,6 +6,7 @@ transpose ``diag(1/scale) @ R``; a mirroring placement (det < 0) flips the trian
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
@@ -40,59 +41,100 @@ def object_rotation(obj) -> np.ndarray:
     return object_rotations([obj])[0]
 
 
+@dataclass(frozen=True)
+class Placements:
+    """The model->world placement of N objects as arrays (15.3.1): ``linear = diag(scale) @ R``
+    (rows act on row vectors), ``translation`` = position, ``normal_matrix`` = the inverse
+    transpose ``diag(1/scale) @ R`` (for a similarity just ``diag(sign(scale)) @ R``: the normals
+    only rotate and stay unit), ``renormalise`` where it is not a similarity, ``mirrored`` where
+    ``det(diag(scale) @ R) < 0`` (the caller reverses those triangles' index order so that front
+    faces stay the outside, contract D)."""
+    linear: np.ndarray          # (N, 3, 3)
+    translation: np.ndarray     # (N, 3)
+    normal_matrix: np.ndarray   # (N, 3, 3)
+    renormalise: np.ndarray     # (N,) bool
+    mirrored: np.ndarray        # (N,) bool
+
+    def take(self, order) -> "Placements":
+        order = np.asarray(order, np.int64)
+        return Placements(self.linear[order], self.translation[order], self.normal_matrix[order],
+                          self.renormalise[order], self.mirrored[order])
+
+
+def place_objects(objects) -> Placements:
+    """:class:`Placements` of scene objects, batched (one rotation call per kind)."""
+    n = len(objects)
+    scales = [o.scale for o in objects]
+    try:                                   # the loader gives (3,) arrays; hand-built objects may
+        scale = np.array(scales, dtype=np.float64).reshape(n, 3)   # use one number
+    except ValueError:
+        scale = np.array([np.broadcast_to(np.asarray(v, dtype=np.float64), (3,)) for v in scales]).reshape(n, 3)
+    zero = np.flatnonzero(np.any(scale == 0.0, axis=1))
+    if len(zero):
+        bad = objects[int(zero[0])]
+        raise ValueError(f"object {bad.name!r}: expected a non-zero scale on every axis, got "
+                         f"{scale[zero[0]]}; use a small non-zero value")
+    rot = object_rotations(objects)
+    translation = np.array([np.asarray(o.position, dtype=np.float64) for o in objects],
+                           dtype=np.float64).reshape(n, 3)
+    similarity = np.all(np.abs(scale) == np.abs(scale[:, :1]), axis=1)
+    factor = np.where(similarity[:, None], np.sign(scale), 1.0 / scale)
+    mirrored = np.prod(np.sign(scale), axis=1) * np.linalg.det(rot) < 0 if n else np.zeros(0, bool)
+    return Placements(np.ascontiguousarray(scale[:, :, None] * rot), translation,
+                      np.ascontiguousarray(rot * factor[:, :, None]), ~similarity, mirrored)
+
+
 @njit(cache=True, error_model="numpy")
-def transform_vertices(positions, normals, linear, translation, normal_matrix, renormalise, view_clip,
-                       out_world, out_normals, out_clip):
-    """One pass over the vertices: ``world = p @ linear + translation``, ``clip = [world 1] @
-    view_clip``, ``n_world = n @ normal_matrix`` (renormalised when asked; skipped when
-    ``normals`` is empty)."""
-    has_normals = normals.shape[0] == positions.shape[0]
+def transform_vertices(positions, normals, vert_obj, linear, translation, normal_matrix, renormalise,
+                       view_clip, out_world, out_normals, out_clip):
+    """One pass over the vertices of many objects (vertex v belongs to object ``vert_obj[v]``):
+    ``world = p @ linear + translation``, ``clip = [world 1] @ view_clip``,
+    ``n_world = n @ normal_matrix`` (renormalised where asked; zero normals stay zero)."""
     for v in range(positions.shape[0]):
+        o = vert_obj[v]
         x, y, z = positions[v, 0], positions[v, 1], positions[v, 2]
         for c in range(3):
-            out_world[v, c] = x * linear[0, c] + y * linear[1, c] + z * linear[2, c] + translation[c]
+            out_world[v, c] = x * linear[o, 0, c] + y * linear[o, 1, c] + z * linear[o, 2, c] + translation[o, c]
         wx, wy, wz = out_world[v, 0], out_world[v, 1], out_world[v, 2]
         for c in range(4):
             out_clip[v, c] = wx * view_clip[0, c] + wy * view_clip[1, c] + wz * view_clip[2, c] + view_clip[3, c]
-        if has_normals:
-            x, y, z = normals[v, 0], normals[v, 1], normals[v, 2]
-            nx = x * normal_matrix[0, 0] + y * normal_matrix[1, 0] + z * normal_matrix[2, 0]
-            ny = x * normal_matrix[0, 1] + y * normal_matrix[1, 1] + z * normal_matrix[2, 1]
-            nz = x * normal_matrix[0, 2] + y * normal_matrix[1, 2] + z * normal_matrix[2, 2]
-            if renormalise:
-                length = math.sqrt(nx * nx + ny * ny + nz * nz)
-                if length > 0.0:
-                    nx, ny, nz = nx / length, ny / length, nz / length
-                else:
-                    nx = ny = nz = 0.0
-            out_normals[v, 0], out_normals[v, 1], out_normals[v, 2] = nx, ny, nz
+        x, y, z = normals[v, 0], normals[v, 1], normals[v, 2]
+        nx = x * normal_matrix[o, 0, 0] + y * normal_matrix[o, 1, 0] + z * normal_matrix[o, 2, 0]
+        ny = x * normal_matrix[o, 0, 1] + y * normal_matrix[o, 1, 1] + z * normal_matrix[o, 2, 1]
+        nz = x * normal_matrix[o, 0, 2] + y * normal_matrix[o, 1, 2] + z * normal_matrix[o, 2, 2]
+        if renormalise[o]:
+            length = math.sqrt(nx * nx + ny * ny + nz * nz)
+            if length > 0.0:
+                nx, ny, nz = nx / length, ny / length, nz / length
+            else:
+                nx = ny = nz = 0.0
+        out_normals[v, 0], out_normals[v, 1], out_normals[v, 2] = nx, ny, nz
+
+
+def transform_objects(positions, normals, vert_obj, placements: Placements, view_clip=None):
+    """(world (V,3), world normals (V,3), clip (V,4)) of the concatenated model-space vertices of
+    several objects (``vert_obj``: each vertex's index into ``placements``); clip coordinates of
+    ``view_clip`` (the identity when None)."""
+    positions = np.ascontiguousarray(positions, dtype=np.float64)
+    world = np.empty_like(positions)
+    out_normals = np.empty_like(positions)
+    clip = np.empty((len(positions), 4))
+    transform_vertices(positions, np.ascontiguousarray(normals, dtype=np.float64),
+                       np.ascontiguousarray(vert_obj, dtype=np.int64), placements.linear,
+                       placements.translation, placements.normal_matrix,
+                       placements.renormalise.astype(np.uint8),
+                       np.eye(4) if view_clip is None else np.ascontiguousarray(view_clip, dtype=np.float64),
+                       world, out_normals, clip)
+    return world, out_normals, clip
 
 
 def model_to_world(obj, view_clip=None):
     """(world positions (V,3), world unit normals (V,3) or None, clip coordinates (V,4) or None,
-    mirrored) of a scene object; clip coordinates when the world->clip matrix ``view_clip`` is
-    given.
-
-    ``mirrored`` is ``det(diag(scale) @ R) < 0``: the caller must reverse each triangle's index
-    order so that front faces stay the outside (contract D)."""
-    scale = np.broadcast_to(np.asarray(obj.scale, dtype=np.float64), (3,))
-    if np.any(scale == 0.0):
-        raise ValueError(f"object {obj.name!r}: expected a non-zero scale on every axis, got {scale}; "
-                         f"use a small non-zero value")
-    rot = object_rotation(obj)
-    positions = np.ascontiguousarray(obj.positions, dtype=np.float64)
-    has_normals = obj.normals is not None
-    normals = np.ascontiguousarray(obj.normals, dtype=np.float64) if has_normals else np.zeros((0, 3))
-    similarity = bool(np.all(np.abs(scale) == abs(scale[0])))
-    # inverse transpose of diag(scale) @ R is diag(1/scale) @ R; for a similarity the
-    # normals only rotate (and flip with the sign of the scale), so they stay unit
-    normal_matrix = rot * (np.sign(scale) if similarity else 1.0 / scale)[:, None]
-    world = np.empty_like(positions)
-    out_normals = np.empty_like(normals)
-    clip = np.empty((len(positions), 4))
-    transform_vertices(positions, normals, np.ascontiguousarray(scale[:, None] * rot),
-                       np.asarray(obj.position, dtype=np.float64), np.ascontiguousarray(normal_matrix),
-                       not similarity, np.eye(4) if view_clip is None else np.ascontiguousarray(view_clip),
-                       world, out_normals, clip)
-    mirrored = bool(np.prod(np.sign(scale)) * np.linalg.det(rot) < 0)
-    return world, (out_normals if has_normals else None), (clip if view_clip is not None else None), mirrored
+    mirrored) of one scene object; clip coordinates when the world->clip matrix ``view_clip`` is
+    given (see :class:`Placements` for ``mirrored``)."""
+    place = place_objects([obj])
+    normals = np.zeros((len(obj.positions), 3)) if obj.normals is None else obj.normals
+    world, out_normals, clip = transform_objects(obj.positions, normals, np.zeros(len(obj.positions), np.int64),
+                                                 place, view_clip)
+    return (world, None if obj.normals is None else out_normals, None if view_clip is None else clip,
+            bool(place.mirrored[0]))

@@ -225,7 +225,8 @@ def main():
         queries = section_queries([2_500, 5_000, 10_000])
         bsps = section_bsp(12_000, 4, 2_500)
     else:
-        frames = section_frames(base, [10_000, 20_000], [10_000, 20_000, 40_000, 80_000, 160_000])
+        sizes = [10_000, 20_000, 40_000, 80_000, 160_000]
+        frames = section_frames(base, sizes, sizes)
         queries = section_queries([12_500, 25_000, 50_000, 100_000, 200_000, 400_000])
         bsps = section_bsp(100_000, 12, 100_000)
     write(frames, queries, bsps, args.quick)

@@ -146,8 +146,9 @@ def _slab(org, delta, lo, hi):
     """Reference slab method: entry t in [0, 1] or inf."""
     with np.errstate(divide="ignore", invalid="ignore"):
         t1, t2 = (lo - org) / delta, (hi - org) / delta
-    t1 = np.where(delta == 0, np.where((org >= lo) & (org <= hi), -np.inf, np.inf), t1)
-    t2 = np.where(delta == 0, np.where((org >= lo) & (org <= hi), np.inf, -np.inf), t2)
+    inside = (org >= lo) & (org <= hi)     # a zero delta component: that slab is all or nothing
+    t1 = np.where(delta == 0, np.where(inside, -np.inf, np.inf), t1)
+    t2 = np.where(delta == 0, np.inf, t2)
     near, far = np.max(np.minimum(t1, t2)), np.min(np.maximum(t1, t2))
     if near > far or far < 0 or near > 1:
         return np.inf
@@ -173,8 +174,14 @@ def test_woo_canonical_cases():
 
 def test_woo_matches_a_slab_reference():
     box = AABB3([-1.0, 0.0, 2.0], [1.0, 2.0, 3.0])
-    for _ in range(500):
-        org = RNG.normal(size=3) * 3
-        delta = (RNG.normal(size=3) * 3).round(1)  # some zero components
+    rng = np.random.default_rng(1317)      # its own stream: the cases do not depend on test order
+    hits = parallel_misses = 0
+    for _ in range(5000):
+        org = rng.normal(size=3) * 3
+        delta = (rng.normal(size=3) * 3).round(1)  # some zero components
         t = box.ray_intersect(org, delta)
         assert t == pytest.approx(_slab(org, delta, box.min, box.max), abs=1e-12)
+        hits += np.isfinite(t)
+        outside = (org < box.min) | (org > box.max)
+        parallel_misses += bool(np.any((delta == 0) & outside))
+    assert hits > 100 and parallel_misses > 50      # both branches were exercised

@@ -344,3 +344,70 @@ def test_directx_and_opengl_clip_styles_give_the_same_image():
     dx = render(make_scene([obj], lights=light, clip_style="directx"))
     assert np.array_equal(gl.color, dx.color)
     assert np.array_equal(gl.gbuffer["object_id"], dx.gbuffer["object_id"])
+
+
+def _reference_packing(objs):
+    """Object by object with model_to_world (the one-object placement of 15.3.1): joint
+    positions, normals, triangles -- what the batched packing must reproduce."""
+    from impl.mesh.normals import face_normals
+    from impl.render.transform import model_to_world
+    pos, nrm, tris, nv = [], [], [], 0
+    for obj in objs:
+        p, n, _, mirrored = model_to_world(obj)
+        idx = np.asarray(obj.indices)[:, [0, 2, 1]] if mirrored else np.asarray(obj.indices)
+        if n is None:
+            n = np.repeat(face_normals(p, idx), 3, axis=0)
+            p, idx = p[idx.reshape(-1)], np.arange(3 * len(idx)).reshape(-1, 3)
+        pos.append(p)
+        nrm.append(n)
+        tris.append(idx + nv)
+        nv += len(p)
+    return np.concatenate(pos), np.concatenate(nrm), np.concatenate(tris)
+
+
+def test_batched_packing_equals_object_by_object_placement():
+    """Mixed objects in one frame: with and without vertex normals (detached), mirrored,
+    non-uniformly scaled, rotated by Euler angles and by a quaternion; the packed arrays equal
+    the per-object placement exactly (the same arithmetic in one compiled pass)."""
+    from impl.mesh.generators import box, uv_sphere
+    from impl.render.camera import world_to_clip
+    from impl.render.frame import pack_frame_geometry
+    b, s = box((1.0, 2.0, 0.5)), uv_sphere(0.7, 6, 8)
+    objs = [make_object(b.positions, b.indices, normals=b.normals, position=(1, 0, 5), scale=[1, 2, 3],
+                        orientation=(30, 10, -5), name="scaled box"),
+            make_object(s.positions, s.indices, position=(-1, 0, 6), scale=[-1, 1, 1], name="mirrored, detached"),
+            make_object(s.positions, s.indices, normals=s.normals, position=(0, 1, 7),
+                        quaternion=(0.9, 0.1, 0.3, 0.0), scale=-2.0, name="negative uniform"),
+            make_object(b.positions, b.indices, position=(0, -1, 4), name="detached box")]
+    sc = make_scene(objs)
+    frame = pack_frame_geometry(sc, [0, 1, 2, 3], world_to_clip(sc.camera, 64, 48)[2])
+    pos, nrm, tris = _reference_packing(objs)
+    np.testing.assert_array_equal(frame.positions, pos)
+    np.testing.assert_array_equal(frame.normals, nrm)
+    np.testing.assert_array_equal(frame.tris, tris)
+    assert frame.obj_int[:, 4].tolist() == [0, 1, 1, 0]                  # O_MIRRORED
+    counts = [len(b.positions), 3 * len(s.indices), len(s.positions), 3 * len(b.indices)]
+    np.testing.assert_array_equal(frame.vert_range[:, 1] - frame.vert_range[:, 0], counts)
+    sub = pack_frame_geometry(sc, [1, 3], world_to_clip(sc.camera, 64, 48)[2])   # a subset: same placement
+    start = np.cumsum([0] + counts)
+    np.testing.assert_array_equal(sub.positions, np.concatenate([frame.positions[start[1]:start[2]],
+                                                                 frame.positions[start[3]:]]))
+
+
+def test_bad_indices_and_zero_scale_are_clear_errors():
+    tri = dict(positions=[[0, 0, 2], [0, 1, 2], [1, 0, 2]], indices=[[0, 1, 2]])
+    good = make_object(**tri, name="good")
+    with pytest.raises(ValueError, match=r"object 'broken': expected \(F, 3\) indices in \[0, 3\), got range \[0, 3\]"):
+        render(make_scene([good, make_object(tri["positions"], [[0, 1, 3]], name="broken")]))
+    with pytest.raises(ValueError, match=r"object 'flat'.*expected \(F, 3\) indices, got shape \(3,\)"):
+        render(make_scene([dataclasses.replace(good, name="flat", indices=np.array([0, 1, 2], np.int32))]))
+    with pytest.raises(ValueError, match=r"object 'squashed': expected a non-zero scale on every axis"):
+        render(make_scene([good, make_object(**tri, scale=[1, 0, 1], name="squashed")]))
+
+
+def test_placements_are_memoised_per_objects_tuple():
+    from impl.render.frame import scene_placements
+    sc = make_scene([quad_object(-1, -1, 1, 1, 3)])
+    assert scene_placements(sc) is scene_placements(sc)
+    moved = dataclasses.replace(sc, objects=(dataclasses.replace(sc.objects[0], position=np.array([0.0, 0, 1])),))
+    assert scene_placements(moved).translation[0, 2] == 1.0

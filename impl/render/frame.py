@@ -1,0 +1,189 @@
+"""One frame's submitted objects packed into flat arrays for the compiled kernels (15.3.1,
+contract D): every object's vertices placed model -> world -> clip in one compiled pass, the
+triangles re-indexed into the joint vertex array (winding reversed for mirroring placements),
+objects without vertex normals detached (every corner its own vertex with the face normal), and
+the per-object material tables.
+
+Nothing here loops over triangles or vertices in Python; the per-object work is a few list
+comprehensions, so scenes of many small objects stay cheap. The placements of a scene's objects
+do not depend on the camera and are memoised per objects tuple (as the visibility structures
+are), which also gives every object the same placement whatever subset is submitted.
+"""
+from __future__ import annotations
+
+from collections import OrderedDict
+from dataclasses import dataclass
+
+import numpy as np
+
+from impl.mesh.normals import face_normals
+from impl.render.cull import CULL_MODES
+from impl.render.fragment import SHADING_MODES
+from impl.render.pattern import barycentric_affine
+from impl.render.raster import (O_CULL, O_CUTOFF, O_DIFFUSE, O_HAS_UV, O_MIRRORED, O_OPACITY,
+                                O_PATTERN, O_SHADING, O_SHININESS, O_SPECULAR, O_TEX,
+                                OBJ_FLOAT_COLUMNS, OBJ_INT_COLUMNS)
+from impl.render.texture import pack_textures
+from impl.render.transform import Placements, place_objects, transform_objects
+
+__all__ = ["Frame", "pack_frame_geometry", "scene_placements"]
+
+_PLACEMENTS: OrderedDict = OrderedDict()
+_PLACEMENTS_SIZE = 8
+
+
+@dataclass
+class Frame:
+    """The submitted objects of one frame, packed into flat arrays for the compiled kernels."""
+    fixture_index: np.ndarray      # (O,) index of each packed object in scene.objects
+    tri_offset: np.ndarray         # (O,) first packed triangle of each object
+    vert_range: np.ndarray         # (O, 2) packed vertex range [start, stop) of each object
+    positions: np.ndarray          # (V, 3) world
+    normals: np.ndarray            # (V, 3) world unit shading normals (face normals if none)
+    uvs: np.ndarray                # (V, 2)
+    clip: np.ndarray               # (V, 4)
+    tris: np.ndarray               # (F, 3) int32, winding reversed for mirrored objects
+    tri_obj: np.ndarray            # (F,) int32 packed object of each triangle
+    obj_int: np.ndarray            # (O, OBJ_INT_COLUMNS) int64
+    obj_f: np.ndarray              # (O, OBJ_FLOAT_COLUMNS) float64
+    texels: np.ndarray
+    tex_info: np.ndarray
+    patterns: np.ndarray           # (O, 4, 3) affine barycentric map of patterned objects (fig. 12.20)
+    opaque: np.ndarray             # (F_opaque,) int64 triangle list in fixture order
+    transparent: np.ndarray        # (F_transparent,) int64 in fixture order
+    tri_used: np.ndarray = None    # (F,) uint8, set by the rasteriser: triangle drawn
+    vert_used: np.ndarray = None   # (V,) uint8, set by the rasteriser: vertex of a drawn triangle
+
+    def __post_init__(self):
+        self.tri_used = np.zeros(len(self.tris), np.uint8)
+        self.vert_used = np.zeros(len(self.positions), np.uint8)
+
+
+def scene_placements(scene) -> Placements:
+    """:func:`impl.render.transform.place_objects` of all of ``scene.objects``, memoised per
+    objects tuple (LRU of 8)."""
+    key = id(scene.objects)
+    hit = _PLACEMENTS.get(key)
+    if hit is not None and hit[0] is scene.objects:
+        _PLACEMENTS.move_to_end(key)
+        return hit[1]
+    placements = place_objects(scene.objects)
+    _PLACEMENTS[key] = (scene.objects, placements)
+    while len(_PLACEMENTS) > _PLACEMENTS_SIZE:
+        _PLACEMENTS.popitem(last=False)
+    return placements
+
+
+def _indices(objs) -> list[np.ndarray]:
+    """Each object's (F, 3) index array; a clear error for a malformed one."""
+    out = [np.asarray(o.indices) for o in objs]
+    for obj, idx in zip(objs, out):
+        if idx.ndim != 2 or idx.shape[1] != 3:
+            raise ValueError(f"object {obj.name!r}: expected (F, 3) indices, got shape {idx.shape}; fix the "
+                             f"mesh's index list")
+    return out
+
+
+def _check_range(objs, tris, tri_obj, n_vert):
+    """Every index of object o in [0, n_vert[o])."""
+    bad = np.flatnonzero(np.any((tris < 0) | (tris >= n_vert[tri_obj][:, None]), axis=1))
+    if len(bad):
+        o = int(tri_obj[bad[0]])
+        own = tris[tri_obj == o]
+        raise ValueError(f"object {objs[o].name!r}: expected (F, 3) indices in [0, {n_vert[o]}), got range "
+                         f"[{own.min()}, {own.max()}]; fix the mesh's index list")
+
+
+def _concat(arrays, width, dtype=np.float64) -> np.ndarray:
+    if not arrays:
+        return np.zeros((0, width), dtype)
+    return np.ascontiguousarray(arrays[0] if len(arrays) == 1 else np.concatenate(arrays), dtype=dtype)
+
+
+def pack_frame_geometry(scene, order, view_clip) -> Frame:
+    """Transform and pack the objects ``order`` (fixture indices) of ``scene``."""
+    order = np.asarray(order, np.int64)
+    objs = [scene.objects[k] for k in order]
+    n_obj = len(objs)
+    place = scene_placements(scene).take(order)
+    idx = _indices(objs)
+    n_vert = np.array([len(o.positions) for o in objs], np.int64)
+    n_tri = np.array([len(i) for i in idx], np.int64)
+    v_start = np.concatenate([[0], np.cumsum(n_vert)[:-1]]).astype(np.int64) if n_obj else n_vert
+    tri_offset = np.concatenate([[0], np.cumsum(n_tri)[:-1]]).astype(np.int64) if n_obj else n_tri
+    tri_obj = np.repeat(np.arange(n_obj, dtype=np.int32), n_tri)
+    tris = _concat(idx, 3, np.int64)
+    _check_range(objs, tris, tri_obj, n_vert)
+    tris += v_start[tri_obj][:, None]
+    flip = place.mirrored[tri_obj]
+    tris[flip] = tris[flip][:, [0, 2, 1]]
+
+    detach = np.array([o.normals is None for o in objs], bool)
+    positions = _concat([o.positions for o in objs], 3)
+    normals = _concat([np.zeros((len(o.positions), 3)) if o.normals is None else o.normals for o in objs], 3)
+    uvs = _concat([np.zeros((len(o.positions), 2)) if o.uvs is None else o.uvs for o in objs], 2)
+    vert_obj = np.repeat(np.arange(n_obj, dtype=np.int64), n_vert)
+    world, normals, clip = transform_objects(positions, normals, vert_obj, place, view_clip)
+    if detach.any():
+        world, normals, uvs, clip, tris, n_vert = _detach(detach, world, normals, uvs, clip, tris, tri_obj,
+                                                          tri_offset, n_tri, v_start, n_vert)
+        v_start = np.concatenate([[0], np.cumsum(n_vert)[:-1]]).astype(np.int64)
+    obj_int, obj_f, textures, patterns = _materials(objs, place)
+    transparent = (obj_f[:, O_OPACITY] < 1.0)[tri_obj]       # triangles are in fixture order
+    texels, tex_info = pack_textures(textures)
+    return Frame(order, tri_offset, np.stack([v_start, v_start + n_vert], axis=1), world, normals, uvs, clip,
+                 np.ascontiguousarray(tris, dtype=np.int32), tri_obj, obj_int, obj_f, texels, tex_info,
+                 patterns, np.flatnonzero(~transparent).astype(np.int64),
+                 np.flatnonzero(transparent).astype(np.int64))
+
+
+def _detach(detach, world, normals, uvs, clip, tris, tri_obj, tri_offset, n_tri, v_start, n_vert):
+    """Objects without vertex normals: every triangle corner becomes its own vertex carrying
+    the face normal (contract D); the other objects' vertices are kept, in object order."""
+    source, new_count = [], n_vert.copy()
+    for o in range(len(detach)):
+        if detach[o]:
+            source.append(tris[tri_offset[o]:tri_offset[o] + n_tri[o]].reshape(-1))
+            new_count[o] = 3 * n_tri[o]
+        else:
+            source.append(np.arange(v_start[o], v_start[o] + n_vert[o]))
+    source = np.concatenate(source)
+    new_start = np.concatenate([[0], np.cumsum(new_count)[:-1]]).astype(np.int64)
+    detached_tri = detach[tri_obj]
+    new_normals = normals[source]
+    corners = (new_start[tri_obj][:, None] + 3 * (np.arange(len(tris)) - tri_offset[tri_obj])[:, None]
+               + np.arange(3))
+    new_normals[corners[detached_tri].reshape(-1)] = np.repeat(face_normals(world, tris[detached_tri]), 3, axis=0)
+    new_tris = np.where(detached_tri[:, None], corners, tris - v_start[tri_obj][:, None] + new_start[tri_obj][:, None])
+    return world[source], new_normals, uvs[source], clip[source], new_tris, new_count
+
+
+def _materials(objs, place):
+    """The per-object integer and float tables of the kernels, the textures (deduplicated) and
+    the barycentric pattern maps."""
+    n_obj = len(objs)
+    mats = [o.material for o in objs]
+    obj_int = np.zeros((n_obj, OBJ_INT_COLUMNS), np.int64)
+    obj_f = np.zeros((n_obj, OBJ_FLOAT_COLUMNS))
+    patterns = np.zeros((n_obj, 4, 3))
+    textures, tex_index = [], {}
+    obj_int[:, O_TEX] = -1
+    for o, mat in enumerate(mats):
+        if mat.texture is not None:
+            obj_int[o, O_TEX] = tex_index.setdefault(id(mat.texture), len(textures))
+            if obj_int[o, O_TEX] == len(textures):
+                textures.append(mat.texture)
+        if mat.pattern is not None:
+            obj_int[o, O_PATTERN] = 1
+            patterns[o] = barycentric_affine(mat.pattern.triangle)
+    if n_obj:
+        obj_int[:, O_CULL] = [CULL_MODES[o.cull] for o in objs]
+        obj_int[:, O_HAS_UV] = [o.uvs is not None for o in objs]
+        obj_int[:, O_SHADING] = [SHADING_MODES[o.shading] for o in objs]
+        obj_int[:, O_MIRRORED] = place.mirrored
+        obj_f[:, O_DIFFUSE:O_DIFFUSE + 3] = [m.diffuse for m in mats]
+        obj_f[:, O_SPECULAR:O_SPECULAR + 3] = [m.specular for m in mats]
+        obj_f[:, O_SHININESS] = [m.shininess for m in mats]
+        obj_f[:, O_OPACITY] = [m.opacity for m in mats]
+        obj_f[:, O_CUTOFF] = [m.alpha_cutoff for m in mats]
+    return obj_int, obj_f, textures, patterns
