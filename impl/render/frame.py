@@ -84,14 +84,19 @@ def _indices(objs) -> list[np.ndarray]:
     return out
 
 
-def _check_range(objs, tris, tri_obj, n_vert):
-    """Every index of object o in [0, n_vert[o])."""
-    bad = np.flatnonzero(np.any((tris < 0) | (tris >= n_vert[tri_obj][:, None]), axis=1))
+def _check_range(objs, tris, tri_offset, n_tri, n_vert):
+    """Every index of object o in [0, n_vert[o]) (one min and one max per object)."""
+    full = np.flatnonzero(n_tri > 0)
+    if not len(full):
+        return
+    starts = 3 * tri_offset[full]
+    flat = tris.reshape(-1)
+    lo, hi = np.minimum.reduceat(flat, starts), np.maximum.reduceat(flat, starts)
+    bad = np.flatnonzero((lo < 0) | (hi >= n_vert[full]))
     if len(bad):
-        o = int(tri_obj[bad[0]])
-        own = tris[tri_obj == o]
+        o = int(full[bad[0]])
         raise ValueError(f"object {objs[o].name!r}: expected (F, 3) indices in [0, {n_vert[o]}), got range "
-                         f"[{own.min()}, {own.max()}]; fix the mesh's index list")
+                         f"[{lo[bad[0]]}, {hi[bad[0]]}]; fix the mesh's index list")
 
 
 def _concat(arrays, width, dtype=np.float64) -> np.ndarray:
@@ -112,29 +117,31 @@ def pack_frame_geometry(scene, order, view_clip) -> Frame:
     v_start = np.concatenate([[0], np.cumsum(n_vert)[:-1]]).astype(np.int64) if n_obj else n_vert
     tri_offset = np.concatenate([[0], np.cumsum(n_tri)[:-1]]).astype(np.int64) if n_obj else n_tri
     tri_obj = np.repeat(np.arange(n_obj, dtype=np.int32), n_tri)
-    tris = _concat(idx, 3, np.int64)
-    _check_range(objs, tris, tri_obj, n_vert)
-    tris += v_start[tri_obj][:, None]
-    flip = place.mirrored[tri_obj]
-    tris[flip] = tris[flip][:, [0, 2, 1]]
+    tris = _concat(idx, 3, np.int32)        # one object: may be its mesh's array, never written
+    _check_range(objs, tris, tri_offset, n_tri, n_vert)
+    if n_obj > 1:
+        tris = tris + np.repeat(v_start.astype(np.int32), n_tri)[:, None]
+    if place.mirrored.any():
+        tris = np.where(place.mirrored[tri_obj][:, None], tris[:, [0, 2, 1]], tris)
 
     detach = np.array([o.normals is None for o in objs], bool)
     positions = _concat([o.positions for o in objs], 3)
     normals = _concat([np.zeros((len(o.positions), 3)) if o.normals is None else o.normals for o in objs], 3)
     uvs = _concat([np.zeros((len(o.positions), 2)) if o.uvs is None else o.uvs for o in objs], 2)
-    vert_obj = np.repeat(np.arange(n_obj, dtype=np.int64), n_vert)
-    world, normals, clip = transform_objects(positions, normals, vert_obj, place, view_clip)
+    world, normals, clip = transform_objects(positions, normals, n_vert, place, view_clip)
     if detach.any():
         world, normals, uvs, clip, tris, n_vert = _detach(detach, world, normals, uvs, clip, tris, tri_obj,
                                                           tri_offset, n_tri, v_start, n_vert)
         v_start = np.concatenate([[0], np.cumsum(n_vert)[:-1]]).astype(np.int64)
     obj_int, obj_f, textures, patterns = _materials(objs, place)
-    transparent = (obj_f[:, O_OPACITY] < 1.0)[tri_obj]       # triangles are in fixture order
     texels, tex_info = pack_textures(textures)
+    if np.any(obj_f[:, O_OPACITY] < 1.0):                  # triangles are in fixture order
+        transparent = (obj_f[:, O_OPACITY] < 1.0)[tri_obj]
+        opaque, transparent = np.flatnonzero(~transparent), np.flatnonzero(transparent)
+    else:
+        opaque, transparent = np.arange(len(tris), dtype=np.int64), np.zeros(0, np.int64)
     return Frame(order, tri_offset, np.stack([v_start, v_start + n_vert], axis=1), world, normals, uvs, clip,
-                 np.ascontiguousarray(tris, dtype=np.int32), tri_obj, obj_int, obj_f, texels, tex_info,
-                 patterns, np.flatnonzero(~transparent).astype(np.int64),
-                 np.flatnonzero(transparent).astype(np.int64))
+                 tris, tri_obj, obj_int, obj_f, texels, tex_info, patterns, opaque, transparent)
 
 
 def _detach(detach, world, normals, uvs, clip, tris, tri_obj, tri_offset, n_tri, v_start, n_vert):

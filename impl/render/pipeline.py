@@ -113,23 +113,27 @@ def _vertex_and_face_lighting(frame, lights, consts):
     with every point's own m_gls; only vertices and triangles the rasteriser drew are lit,
     everything else is left unset (never read)."""
     mode, gls = frame.obj_int[:, O_SHADING], frame.obj_f[:, O_SHININESS]
-    vert_obj = np.repeat(np.arange(len(mode)), frame.vert_range[:, 1] - frame.vert_range[:, 0])
-    tri_obj = frame.tri_obj
     vert = [np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1)]
     face = [np.zeros((1, 3)), np.zeros((1, 3))]
-    gouraud = mode[vert_obj] == GOURAUD
+
+    def per_element(values, counts):     # one value when all objects share it (no big arrays)
+        return values[:1] if np.all(values == values[0]) else np.repeat(values, counts)
+
+    gouraud = mode == GOURAUD
     if gouraud.any():
         nv = len(frame.positions)
+        counts = frame.vert_range[:, 1] - frame.vert_range[:, 0]
         vert = [np.empty((nv, 3)), np.empty((nv, 3)), np.empty(nv)]
-        shade_points(frame.positions, frame.normals, gls[vert_obj], lights, consts,
-                     frame.vert_used * gouraud, out=tuple(vert))
-    flat = np.flatnonzero((mode[tri_obj] == FLAT) & (frame.tri_used != 0))
-    if len(flat):
+        mask = frame.vert_used if gouraud.all() else frame.vert_used * np.repeat(gouraud, counts)
+        shade_points(frame.positions, frame.normals, per_element(gls, counts), lights, consts, mask,
+                     out=tuple(vert))
+    if np.any(mode == FLAT):
+        flat = np.flatnonzero((mode[frame.tri_obj] == FLAT) & (frame.tri_used != 0))
         nf = len(frame.tris)
         face = [np.empty((nf, 3)), np.empty((nf, 3))]
         tris = frame.tris[flat]
         diff, spec, _ = shade_points(frame.positions[tris].mean(axis=1), face_normals(frame.positions, tris),
-                                     gls[tri_obj[flat]], lights, consts)
+                                     gls[frame.tri_obj[flat]], lights, consts)
         face[0][flat], face[1][flat] = diff, spec
     return face[0], face[1], vert[0], vert[1], vert[2]
 

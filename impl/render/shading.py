@@ -175,16 +175,17 @@ def fog_at(px, py, pz, frame):
 @njit(cache=True, error_model="numpy")
 def light_points(points, normals, shininess, lights, frame, mask, out_diff, out_spec, out_fog):
     """v_diff, v_spec and fog density at many points (Gouraud vertices, flat-shaded centroids),
-    point k with m_gls = ``shininess[k]``; points with ``mask[k] == 0`` are skipped (an empty
-    mask means all)."""
+    point k with m_gls = ``shininess[k]`` (or ``shininess[0]`` for all when it holds one value);
+    points with ``mask[k] == 0`` are skipped (an empty mask means all)."""
     d = np.empty(3)
     s = np.empty(3)
     use_mask = mask.shape[0] == points.shape[0]
+    per_point = shininess.shape[0] > 1
     for k in range(points.shape[0]):
         if use_mask and mask[k] == 0:
             continue
         lighting(points[k, 0], points[k, 1], points[k, 2], normals[k, 0], normals[k, 1],
-                 normals[k, 2], shininess[k], lights, frame, d, s)
+                 normals[k, 2], shininess[k if per_point else 0], lights, frame, d, s)
         out_diff[k, 0], out_diff[k, 1], out_diff[k, 2] = d[0], d[1], d[2]
         out_spec[k, 0], out_spec[k, 1], out_spec[k, 2] = s[0], s[1], s[2]
         out_fog[k] = fog_at(points[k, 0], points[k, 1], points[k, 2], frame)
@@ -200,7 +201,9 @@ def shade_points(points, normals, shininess, lights, frame, mask=None, out=None)
     if out is None:
         out = (np.zeros((n, 3)), np.zeros((n, 3)), np.zeros(n))
     mask = np.zeros(0, np.uint8) if mask is None else np.ascontiguousarray(mask, dtype=np.uint8)
-    gls = np.ascontiguousarray(np.broadcast_to(np.asarray(shininess, dtype=np.float64), (n,)))
+    gls = np.ascontiguousarray(shininess, dtype=np.float64).reshape(-1)
+    if len(gls) != 1 and len(gls) != n:
+        raise ValueError(f"shade_points: expected one shininess or one per point ({n}), got {len(gls)}")
     light_points(points, normals, gls,
                  np.ascontiguousarray(lights, dtype=np.float64).reshape(-1, LIGHT_COLUMNS),
                  np.asarray(frame, dtype=np.float64), mask, *out)

@@ -85,42 +85,52 @@ def place_objects(objects) -> Placements:
 
 
 @njit(cache=True, error_model="numpy")
-def transform_vertices(positions, normals, vert_obj, linear, translation, normal_matrix, renormalise,
+def transform_vertices(positions, normals, vert_start, linear, translation, normal_matrix, renormalise,
                        view_clip, out_world, out_normals, out_clip):
-    """One pass over the vertices of many objects (vertex v belongs to object ``vert_obj[v]``):
-    ``world = p @ linear + translation``, ``clip = [world 1] @ view_clip``,
-    ``n_world = n @ normal_matrix`` (renormalised where asked; zero normals stay zero)."""
-    for v in range(positions.shape[0]):
-        o = vert_obj[v]
-        x, y, z = positions[v, 0], positions[v, 1], positions[v, 2]
-        for c in range(3):
-            out_world[v, c] = x * linear[o, 0, c] + y * linear[o, 1, c] + z * linear[o, 2, c] + translation[o, c]
-        wx, wy, wz = out_world[v, 0], out_world[v, 1], out_world[v, 2]
-        for c in range(4):
-            out_clip[v, c] = wx * view_clip[0, c] + wy * view_clip[1, c] + wz * view_clip[2, c] + view_clip[3, c]
-        x, y, z = normals[v, 0], normals[v, 1], normals[v, 2]
-        nx = x * normal_matrix[o, 0, 0] + y * normal_matrix[o, 1, 0] + z * normal_matrix[o, 2, 0]
-        ny = x * normal_matrix[o, 0, 1] + y * normal_matrix[o, 1, 1] + z * normal_matrix[o, 2, 1]
-        nz = x * normal_matrix[o, 0, 2] + y * normal_matrix[o, 1, 2] + z * normal_matrix[o, 2, 2]
-        if renormalise[o]:
-            length = math.sqrt(nx * nx + ny * ny + nz * nz)
-            if length > 0.0:
-                nx, ny, nz = nx / length, ny / length, nz / length
-            else:
-                nx = ny = nz = 0.0
-        out_normals[v, 0], out_normals[v, 1], out_normals[v, 2] = nx, ny, nz
+    """One pass over the vertices of many objects (object o owns the vertices
+    ``vert_start[o]:vert_start[o + 1]``): ``world = p @ linear[o] + translation[o]``,
+    ``clip = [world 1] @ view_clip``, ``n_world = n @ normal_matrix[o]`` (renormalised where
+    asked; zero normals stay zero)."""
+    m = np.empty((3, 3))
+    nm = np.empty((3, 3))
+    t = np.empty(3)
+    for o in range(vert_start.shape[0] - 1):
+        for i in range(3):
+            t[i] = translation[o, i]
+            for j in range(3):
+                m[i, j] = linear[o, i, j]
+                nm[i, j] = normal_matrix[o, i, j]
+        again = renormalise[o] != 0
+        for v in range(vert_start[o], vert_start[o + 1]):
+            x, y, z = positions[v, 0], positions[v, 1], positions[v, 2]
+            for c in range(3):
+                out_world[v, c] = x * m[0, c] + y * m[1, c] + z * m[2, c] + t[c]
+            wx, wy, wz = out_world[v, 0], out_world[v, 1], out_world[v, 2]
+            for c in range(4):
+                out_clip[v, c] = wx * view_clip[0, c] + wy * view_clip[1, c] + wz * view_clip[2, c] + view_clip[3, c]
+            x, y, z = normals[v, 0], normals[v, 1], normals[v, 2]
+            nx = x * nm[0, 0] + y * nm[1, 0] + z * nm[2, 0]
+            ny = x * nm[0, 1] + y * nm[1, 1] + z * nm[2, 1]
+            nz = x * nm[0, 2] + y * nm[1, 2] + z * nm[2, 2]
+            if again:
+                length = math.sqrt(nx * nx + ny * ny + nz * nz)
+                if length > 0.0:
+                    nx, ny, nz = nx / length, ny / length, nz / length
+                else:
+                    nx = ny = nz = 0.0
+            out_normals[v, 0], out_normals[v, 1], out_normals[v, 2] = nx, ny, nz
 
 
-def transform_objects(positions, normals, vert_obj, placements: Placements, view_clip=None):
+def transform_objects(positions, normals, counts, placements: Placements, view_clip=None):
     """(world (V,3), world normals (V,3), clip (V,4)) of the concatenated model-space vertices of
-    several objects (``vert_obj``: each vertex's index into ``placements``); clip coordinates of
-    ``view_clip`` (the identity when None)."""
+    several objects (``counts[o]`` consecutive vertices per object of ``placements``); clip
+    coordinates of ``view_clip`` (the identity when None)."""
     positions = np.ascontiguousarray(positions, dtype=np.float64)
     world = np.empty_like(positions)
     out_normals = np.empty_like(positions)
     clip = np.empty((len(positions), 4))
     transform_vertices(positions, np.ascontiguousarray(normals, dtype=np.float64),
-                       np.ascontiguousarray(vert_obj, dtype=np.int64), placements.linear,
+                       np.concatenate([[0], np.cumsum(counts)]).astype(np.int64), placements.linear,
                        placements.translation, placements.normal_matrix,
                        placements.renormalise.astype(np.uint8),
                        np.eye(4) if view_clip is None else np.ascontiguousarray(view_clip, dtype=np.float64),
@@ -134,7 +144,6 @@ def model_to_world(obj, view_clip=None):
     given (see :class:`Placements` for ``mirrored``)."""
     place = place_objects([obj])
     normals = np.zeros((len(obj.positions), 3)) if obj.normals is None else obj.normals
-    world, out_normals, clip = transform_objects(obj.positions, normals, np.zeros(len(obj.positions), np.int64),
-                                                 place, view_clip)
+    world, out_normals, clip = transform_objects(obj.positions, normals, [len(obj.positions)], place, view_clip)
     return (world, None if obj.normals is None else out_normals, None if view_clip is None else clip,
             bool(place.mirrored[0]))

@@ -104,6 +104,23 @@ def test_spot_cone_linear_in_angle():
     assert d[0, 0] == pytest.approx(0.5 * math.cos(math.radians(20)), abs=1e-12)
 
 
+def test_shininess_per_point_equals_one_call_per_material():
+    """Many materials in one call (m_gls per point, as the pipeline lights all objects at once)
+    gives exactly what one call per material gives; a wrong length is a clear error."""
+    rng = np.random.default_rng(4)
+    p, n = rng.normal(size=(40, 3)), rng.normal(size=(40, 3))
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    gls = np.repeat([2.0, 30.0], 20)
+    lights, f = pack_lights([directional([0.3, -1.0, 0.5])]), frame_for(eye=(0, 0, -5))
+    _, joint, _ = shade_points(p, n, gls, lights, f)
+    _, first, _ = shade_points(p[:20], n[:20], 2.0, lights, f)
+    _, second, _ = shade_points(p[20:], n[20:], 30.0, lights, f)
+    np.testing.assert_array_equal(joint, np.concatenate([first, second]))
+    assert np.any(first != shade_points(p[:20], n[:20], 30.0, lights, f)[1])   # m_gls matters here
+    with pytest.raises(ValueError, match="one shininess or one per point"):
+        shade_points(p, n, gls[:3], lights, f)
+
+
 def test_eq_15_16_regrouping_equals_eq_15_14():
     rng = np.random.default_rng(3)
     lights = [Light("point", rng.uniform(0, 1, 3), rng.uniform(0, 1, 3), rng.normal(0, 3, 3), None,
