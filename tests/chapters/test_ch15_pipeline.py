@@ -411,3 +411,15 @@ def test_placements_are_memoised_per_objects_tuple():
     assert scene_placements(sc) is scene_placements(sc)
     moved = dataclasses.replace(sc, objects=(dataclasses.replace(sc.objects[0], position=np.array([0.0, 0, 1])),))
     assert scene_placements(moved).translation[0, 2] == 1.0
+
+
+@pytest.mark.parametrize("scale", [1.0, -1.0])
+def test_rendering_never_writes_into_the_scene_meshes(scale):
+    """One object: the packed triangles may share its index array (read only); a mirrored one
+    gets reversed copies. Either way the scene's arrays are unchanged after rendering."""
+    obj = quad_object(-1, -1, 1, 1, 3, scale=scale)
+    before = [a.copy() for a in (obj.positions, obj.indices, obj.uvs)]
+    render(make_scene([obj]))
+    render(make_scene([obj, quad_object(-2, -2, -1, -1, 4)]))
+    for a, b in zip(before, (obj.positions, obj.indices, obj.uvs)):
+        np.testing.assert_array_equal(a, b)
