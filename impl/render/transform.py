@@ -64,11 +64,8 @@ class Placements:
 def place_objects(objects) -> Placements:
     """:class:`Placements` of scene objects, batched (one rotation call per kind)."""
     n = len(objects)
-    scales = [o.scale for o in objects]
-    try:                                   # the loader gives (3,) arrays; hand-built objects may
-        scale = np.array(scales, dtype=np.float64).reshape(n, 3)   # use one number
-    except ValueError:
-        scale = np.array([np.broadcast_to(np.asarray(v, dtype=np.float64), (3,)) for v in scales]).reshape(n, 3)
+    scale = np.array([np.broadcast_to(np.asarray(o.scale, dtype=np.float64), (3,)) for o in objects],
+                     dtype=np.float64).reshape(n, 3)
     zero = np.flatnonzero(np.any(scale == 0.0, axis=1))
     if len(zero):
         bad = objects[int(zero[0])]
