@@ -99,6 +99,12 @@ def _check_range(objs, tris, tri_offset, n_tri, n_vert):
                          f"[{lo[bad[0]]}, {hi[bad[0]]}]; fix the mesh's index list")
 
 
+def _starts(counts) -> np.ndarray:
+    """Exclusive prefix sums: where each object's run of vertices or triangles starts."""
+    return np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64) if len(counts) else \
+        np.zeros(0, np.int64)
+
+
 def _concat(arrays, width, dtype=np.float64) -> np.ndarray:
     if not arrays:
         return np.zeros((0, width), dtype)
@@ -114,8 +120,7 @@ def pack_frame_geometry(scene, order, view_clip) -> Frame:
     idx = _indices(objs)
     n_vert = np.array([len(o.positions) for o in objs], np.int64)
     n_tri = np.array([len(i) for i in idx], np.int64)
-    v_start = np.concatenate([[0], np.cumsum(n_vert)[:-1]]).astype(np.int64) if n_obj else n_vert
-    tri_offset = np.concatenate([[0], np.cumsum(n_tri)[:-1]]).astype(np.int64) if n_obj else n_tri
+    v_start, tri_offset = _starts(n_vert), _starts(n_tri)
     tri_obj = np.repeat(np.arange(n_obj, dtype=np.int32), n_tri)
     tris = _concat(idx, 3, np.int32)        # one object: may be its mesh's array, never written
     _check_range(objs, tris, tri_offset, n_tri, n_vert)
@@ -132,7 +137,7 @@ def pack_frame_geometry(scene, order, view_clip) -> Frame:
     if detach.any():
         world, normals, uvs, clip, tris, n_vert = _detach(detach, world, normals, uvs, clip, tris, tri_obj,
                                                           tri_offset, n_tri, v_start, n_vert)
-        v_start = np.concatenate([[0], np.cumsum(n_vert)[:-1]]).astype(np.int64)
+        v_start = _starts(n_vert)
     obj_int, obj_f, textures, patterns = _materials(objs, place)
     texels, tex_info = pack_textures(textures)
     if np.any(obj_f[:, O_OPACITY] < 1.0):                  # triangles are in fixture order
@@ -155,14 +160,14 @@ def _detach(detach, world, normals, uvs, clip, tris, tri_obj, tri_offset, n_tri,
         else:
             source.append(np.arange(v_start[o], v_start[o] + n_vert[o]))
     source = np.concatenate(source)
-    new_start = np.concatenate([[0], np.cumsum(new_count)[:-1]]).astype(np.int64)
+    new_start = _starts(new_count)
     detached_tri = detach[tri_obj]
     new_normals = normals[source]
     corners = (new_start[tri_obj][:, None] + 3 * (np.arange(len(tris)) - tri_offset[tri_obj])[:, None]
                + np.arange(3))
     new_normals[corners[detached_tri].reshape(-1)] = np.repeat(face_normals(world, tris[detached_tri]), 3, axis=0)
     new_tris = np.where(detached_tri[:, None], corners, tris - v_start[tri_obj][:, None] + new_start[tri_obj][:, None])
-    return world[source], new_normals, uvs[source], clip[source], new_tris, new_count
+    return world[source], new_normals, uvs[source], clip[source], new_tris.astype(np.int32), new_count
 
 
 def _materials(objs, place):

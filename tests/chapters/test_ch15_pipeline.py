@@ -385,6 +385,7 @@ def test_batched_packing_equals_object_by_object_placement():
     np.testing.assert_array_equal(frame.positions, pos)
     np.testing.assert_array_equal(frame.normals, nrm)
     np.testing.assert_array_equal(frame.tris, tris)
+    assert frame.tris.dtype == np.int32                                  # the kernels' one signature
     assert frame.obj_int[:, 4].tolist() == [0, 1, 1, 0]                  # O_MIRRORED
     counts = [len(b.positions), 3 * len(s.indices), len(s.positions), 3 * len(b.indices)]
     np.testing.assert_array_equal(frame.vert_range[:, 1] - frame.vert_range[:, 0], counts)
