@@ -107,6 +107,32 @@ def read_golden(name: str, root: str | Path = "golden") -> Golden:
     return golden
 
 
+HASH_SIGNIFICANT_BITS = 20     # float content is hashed rounded to this many significant bits
+HASH_ZERO_BELOW = 2.0 ** -24    # and values smaller in magnitude than this count as zero
+
+
+def _quantize(x) -> np.ndarray:
+    """``x`` as float64 rounded to :data:`HASH_SIGNIFICANT_BITS` significant bits, tiny values
+    and -0.0 as 0.0: what the content hash sees of a float array.
+
+    numpy's transcendental functions (sin, cos, arctan2 ...) dispatch to CPU-specific SIMD code
+    (AVX-512 or not) whose results differ in the last bits, so the same fixture tessellates to
+    arrays that differ by a few ulps from one machine to the next. Hashing the raw bytes made
+    every golden with a sphere, a teapot or a rotated object "stale" on another CPU. Rounding to
+    20 bits (about 1e-6 relative, far below anything a 1/255 image or a G-buffer gate can see)
+    absorbs those ulps: a value flips to the next step only when it lies within a few ulps of a
+    rounding midpoint, a chance of about 2^-30 per value. Rounding at an exponent boundary is
+    consistent (both sides round onto the power of two)."""
+    x = np.asarray(x)
+    if x.dtype.kind == "c":
+        return np.stack([_quantize(x.real), _quantize(x.imag)], -1)
+    x = x.astype(np.float64)
+    mantissa, exponent = np.frexp(x)
+    q = np.ldexp(np.round(mantissa * 2.0 ** HASH_SIGNIFICANT_BITS), exponent - HASH_SIGNIFICANT_BITS)
+    q = np.where(np.abs(x) < HASH_ZERO_BELOW, 0.0, q)
+    return np.where(np.isfinite(x), q, x) + 0.0
+
+
 def _feed(h, x) -> None:
     if dataclasses.is_dataclass(x) and not isinstance(x, type):
         for f in dataclasses.fields(x):
@@ -116,7 +142,11 @@ def _feed(h, x) -> None:
     elif isinstance(x, (np.ndarray, np.generic)):      # bytes, not repr (stable across numpy versions)
         x = np.asarray(x)
         h.update(f"{x.dtype.str}{x.shape}".encode())
+        if x.dtype.kind in "fc":
+            x = _quantize(x)
         h.update(np.ascontiguousarray(x).tobytes())
+    elif isinstance(x, float):
+        h.update(_quantize(np.float64(x)).tobytes())
     elif isinstance(x, (list, tuple)):
         h.update(f"[{len(x)}".encode())
         for item in x:
@@ -132,7 +162,8 @@ def _feed(h, x) -> None:
 
 def scene_content_sha256(scene) -> str:
     """sha256 of everything a renderer reads from the loaded scene (arrays, numbers, strings;
-    file paths excluded), so that a change of tessellation code makes a golden stale."""
+    file paths excluded), so that a change of tessellation code makes a golden stale. Floats are
+    hashed through :func:`_quantize`, so the same fixture hashes the same on every CPU."""
     h = hashlib.sha256()
     _feed(h, scene)
     return h.hexdigest()

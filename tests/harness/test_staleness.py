@@ -24,3 +24,31 @@ def test_stale_reasons(scenes_dir):
 def test_pbr_sampling_from_meta():
     assert pbr_sampling({"spp": 1, "pbr": {"spp": 256, "images": 16}}) == (256, 15)
     assert pbr_sampling({"spp": 64}) == (64, None)
+
+
+def test_content_hash_ignores_cpu_ulps_but_sees_real_changes(scenes_dir):
+    """numpy's SIMD sin/cos/arctan2 differ in the last bits between CPUs (AVX-512 or not), so
+    the same fixture tessellates to arrays a few ulps apart: the content hash must not change
+    (else every golden with a sphere is "stale" on another machine), while a real change of
+    1e-5 relative in one vertex must change it."""
+    import dataclasses
+
+    import numpy as np
+
+    scene = load_scene(scenes_dir / "ch15_sphere_lit.toml")
+    base = scene_content_sha256(scene)
+
+    def with_positions(scene, fn):
+        obj = dataclasses.replace(scene.objects[0], positions=fn(scene.objects[0].positions.copy()))
+        return dataclasses.replace(scene, objects=(obj,) + tuple(scene.objects[1:]))
+
+    def ulps(p):
+        k = np.arange(p.size).reshape(p.shape) % 7 - 3                # -3 .. +3 ulps, every value
+        return p + k * np.spacing(p)
+
+    def real_change(p):
+        p[5, 1] *= 1 + 1e-5
+        return p
+
+    assert scene_content_sha256(with_positions(scene, ulps)) == base
+    assert scene_content_sha256(with_positions(scene, real_change)) != base
