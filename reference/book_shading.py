@@ -4,7 +4,8 @@ of ``impl.render``.
 
 c = sum_j i_j·cone_j·(max(n·l_j, 0)·s_diff (*) m_diff + spec_j·s_spec (*) m_spec) + g_amb (*) m_diff,
 spec_j = max(n·h, 0)^m_gls (Blinn, eq. 15.9-15.10) or max(v·r, 0)^m_gls (Phong, eq. 15.8),
-zero where n·l <= 0; fog (eq. 15.15) c += f(d)·(g_fog - c); clamp to [0, 1] last.
+with no n·l > 0 condition on the specular term (eq. 15.13-15.14 have none; only diffuse is
+clamped by max(n·l, 0)); fog (eq. 15.15) c += f(d)·(g_fog - c); clamp to [0, 1] last.
 """
 from __future__ import annotations
 
@@ -64,14 +65,13 @@ def light_sums(scene, p: np.ndarray, n: np.ndarray, shininess: float):
             elif light.type != "point":
                 raise ValueError(f"light type: expected directional, point or spot, got {light.type!r}")
         ndl = _dot(n, l)
-        lit = ndl > 0.0
         diff += (weight * np.maximum(ndl, 0.0))[..., None] * np.asarray(light.color, np.float64)
         if scene.lighting.specular_model == "phong":
             r = 2.0 * ndl[..., None] * n - l
             base = np.maximum(_dot(v, r), 0.0)
         else:
             base = np.maximum(_dot(n, _unit(v + l)), 0.0)
-        s = np.where(lit, np.power(base, shininess), 0.0)
+        s = np.power(base, shininess)
         spec += (weight * s)[..., None] * np.asarray(light.specular, np.float64)
     return diff, spec
 

@@ -5,7 +5,9 @@
 ``v_spec = sum_j i_j cone_j spec_j s_j,spec`` so that the lit colour is
 ``c = v_diff (*) m_diff + v_spec (*) m_spec`` (eq. 15.18), which equals eq. 15.14 exactly with
 m_amb = m_diff. Specular is Blinn ``max(n.h, 0)^m_gls`` (eq. 15.9-15.10) or Phong
-``max(v.r, 0)^m_gls`` with ``r = 2(n.l)n - l`` (eq. 15.8), and 0 where n.l <= 0. Attenuation
+``max(v.r, 0)^m_gls`` with ``r = 2(n.l)n - l`` (eq. 15.8). As in eq. 15.13-15.14, the specular
+term has no n.l > 0 condition (only diffuse is clamped by max(n.l, 0)): a surface lit from
+behind at a grazing angle can still show a highlight (fixture ch15_specular_backlit). Attenuation
 (15.4.7) is linear between d_min and d_max, inverse-square or none, for point and spot lights;
 directional lights never attenuate; the spot cone factor is linear in angle from the hotspot to
 the falloff. Fog (eq. 15.15) blends ``c + f (g_fog - c)``.
@@ -140,9 +142,9 @@ def lighting(px, py, pz, nx, ny, nz, shininess, lights, frame, out_diff, out_spe
                 cos_t = -(lx * lights[j, 10] + ly * lights[j, 11] + lz * lights[j, 12])
                 intensity *= spot_cone(cos_t, lights[j, 16], lights[j, 17])
         ndotl = nx * lx + ny * ly + nz * lz
-        if intensity == 0.0 or ndotl <= 0.0:
+        if intensity == 0.0:
             continue
-        if frame[F_DIFF_ON] != 0.0:
+        if frame[F_DIFF_ON] != 0.0 and ndotl > 0.0:
             for c in range(3):
                 out_diff[c] += intensity * ndotl * lights[j, 1 + c]
         if frame[F_SPEC_ON] != 0.0:

@@ -67,10 +67,26 @@ def test_reflection_vector_is_unit_and_mirrors_l_about_n():
     assert shade_points(p, nn, 50.0, pack_lights([light]), f)[1][0, 0] == pytest.approx(1.0)
 
 
-def test_lambert_is_zero_from_behind_and_no_specular_there():
+def test_lambert_is_zero_from_behind_and_no_specular_straight_behind():
     f = frame_for(eye=(0, 0, -5))
     d, s, _ = shade_points([[0, 0, 0]], [[0, 0, -1]], 1.0, pack_lights([directional([0, 0, -1])]), f)
     assert np.all(d == 0) and np.all(s == 0)
+
+
+@pytest.mark.parametrize("model", ["blinn", "phong"])
+def test_specular_from_behind_follows_eq_15_14_without_an_n_dot_l_gate(model):
+    """Eq. 15.13-15.14 clamp only the diffuse cosine: light a = 3 deg below the surface (from
+    beyond), eye b = 10 deg above it (in front): diffuse 0, but Phong (v.r)^m = cos(a + b)^m and
+    Blinn (n.h)^m with h = normalise(v + l) as written. Tolerance 1e-12 (float64 algebra)."""
+    a, b, gls = math.radians(3), math.radians(10), 16.0
+    l = np.array([0.0, -math.sin(a), math.cos(a)])               # towards the light
+    v = np.array([0.0, math.sin(b), -math.cos(b)])               # towards the eye
+    f = frame_for(eye=tuple(5 * v), lighting=Lighting(specular_model=model))
+    d, s, _ = shade_points([[0, 0, 0]], [[0, 1, 0]], gls, pack_lights([directional(-l)]), f)
+    h = (v + l) / np.linalg.norm(v + l)
+    expected = math.cos(a + b) ** gls if model == "phong" else h[1] ** gls
+    assert d[0, 0] == 0.0
+    assert s[0, 0] == pytest.approx(expected, abs=1e-12) and s[0, 0] > 0.3
 
 
 def test_attenuation_piecewise_and_continuous():
@@ -145,7 +161,7 @@ def test_eq_15_16_regrouping_equals_eq_15_14():
         v = (eye - p) / np.linalg.norm(eye - p, axis=1, keepdims=True)
         h = (v + l) / np.linalg.norm(v + l, axis=1, keepdims=True)
         ndl = np.einsum("ij,ij->i", n, l)
-        spec = np.where(ndl > 0, np.maximum(np.einsum("ij,ij->i", n, h), 0) ** gls, 0)
+        spec = np.maximum(np.einsum("ij,ij->i", n, h), 0) ** gls     # no n.l condition (15.14)
         direct += i[:, None] * (spec[:, None] * light.specular * m_spec
                                 + np.maximum(ndl, 0)[:, None] * light.color * m_diff)
     assert np.allclose(c, direct, atol=1e-12)

@@ -259,6 +259,24 @@ def test_specular_models_follow_the_book_example():
         np.testing.assert_allclose(spec[0], expected, atol=1e-4)
 
 
+def test_specular_from_behind_has_no_n_dot_l_gate():
+    """Eq. 15.13-15.14 clamp only the diffuse cosine: light 3 deg below the surface (from beyond),
+    eye 10 deg above it: diffuse 0, Phong (v.r)^16 = cos(13 deg)^16, Blinn (n.h)^16 with
+    h = normalise(v + l). Tolerance 1e-12 (float64 algebra)."""
+    from reference.book_shading import light_sums
+    a, b = np.radians(3.0), np.radians(10.0)
+    l = np.array([0.0, -np.sin(a), np.cos(a)])
+    v = np.array([0.0, np.sin(b), -np.cos(b)])
+    h = (v + l) / np.linalg.norm(v + l)
+    for model, expected in (("phong", np.cos(a + b) ** 16), ("blinn", h[1] ** 16)):
+        sc = rs.scene("s", [], lights=[rs.directional(-l)], cam=rs.camera(tuple(5 * v)),
+                      lighting=rs.Lighting(specular_model=model))
+        diff, spec = light_sums(sc, np.zeros((1, 3)), np.array([[0.0, 1, 0]]), 16.0)
+        np.testing.assert_array_equal(diff[0], 0.0)
+        np.testing.assert_allclose(spec[0], expected, atol=1e-12)
+        assert spec[0, 0] > 0.3
+
+
 def test_attenuation_and_spot_cone_follow_15_4_7():
     from reference.book_shading import attenuation, spot_cone
     np.testing.assert_allclose(attenuation("linear", 2, 10, np.array([1.0, 2, 6, 10, 12])), [1, 1, 0.5, 0, 0])
