@@ -44,6 +44,17 @@ from .compare import compare_pass
 RENDER_CACHE_SIZE = 4
 
 
+#: The user property that marks a golden test's reports (its value: ``NAME-PASS``). Reports
+#: carry their item's user properties through pytest-xdist, so the controller tells golden
+#: tests from the others by it, wherever the scenes folder lies relative to pytest's rootdir.
+GOLDEN_PROPERTY = "golden_test"
+
+
+def is_golden_report(report) -> bool:
+    """Whether a test report (also one relayed by an xdist worker) is a golden test's."""
+    return any(prop[0] == GOLDEN_PROPERTY for prop in getattr(report, "user_properties", ()))
+
+
 class GoldenFailure(AssertionError):
     """A golden test that did not pass; its message is the whole story (no traceback)."""
 
@@ -65,7 +76,10 @@ def pytest_addoption(parser):
 
 
 def pytest_configure(config):
+    config.addinivalue_line("markers", "golden: a golden-image comparison of the harness "
+                                       "(-m golden / -m 'not golden')")
     harness = Harness(config)
+    _include_scenes(config, harness.scenes_dir)
     config.pluginmanager.register(harness, "golden-harness")
     if config.pluginmanager.hasplugin("xdist"):
         config.pluginmanager.register(XdistMerge(harness), "golden-harness-xdist")
@@ -87,6 +101,32 @@ def golden_dir(request) -> Path:
 def scenes_dir(request) -> Path:
     """The scene fixtures folder of this session (``--scenes-dir``)."""
     return request.config.pluginmanager.get_plugin("golden-harness").scenes_dir
+
+
+def option_path(config, option: str, ini: str) -> Path:
+    """A harness folder: the command-line option relative to the working directory pytest was
+    started from, else the ini value relative to the ini file's folder (pytest's rootdir when
+    there is no ini file); never relative to where this package is installed."""
+    value = config.getoption(option)
+    base = config.invocation_params.dir
+    if not value:
+        value = config.getini(ini)
+        base = config.inipath.parent if config.inipath else config.rootpath
+    p = Path(value).expanduser()
+    return (p if p.is_absolute() else base / p).resolve()
+
+
+def _include_scenes(config, scenes_dir: Path) -> None:
+    """A run without explicit paths (pytest's testpaths or working directory) also collects the
+    scenes folder when it lies outside them: ``pytest --scenes-dir ../elsewhere`` compares."""
+    if config.args_source == pytest.Config.ArgsSource.ARGS or not scenes_dir.is_dir():
+        return
+    base = config.invocation_params.dir
+    for arg in config.args:
+        p = (base / arg.split("::", 1)[0]).resolve()
+        if scenes_dir == p or scenes_dir.is_relative_to(p):
+            return
+    config.args.append(str(scenes_dir))
 
 
 def _load_callable(spec: str):
@@ -140,16 +180,9 @@ class XdistMerge:
 class Harness:
     def __init__(self, config):
         self.config = config
-        root = config.rootpath
-
-        def path(opt, ini):
-            value = config.getoption(opt) or config.getini(ini)
-            p = Path(value)
-            return (p if p.is_absolute() else root / p).resolve()
-
-        self.scenes_dir = path("scenes_dir", "harness_scenes_dir")
-        self.golden_dir = path("golden_dir", "harness_golden_dir")
-        self.report_dir = path("report_dir", "harness_report_dir")
+        self.scenes_dir = option_path(config, "scenes_dir", "harness_scenes_dir")
+        self.golden_dir = option_path(config, "golden_dir", "harness_golden_dir")
+        self.report_dir = option_path(config, "report_dir", "harness_report_dir")
         self.is_worker = hasattr(config, "workerinput")
         self.worker_id = config.workerinput["workerid"] if self.is_worker else "main"
         self.records: dict[tuple[str, str], dict] = {}
@@ -293,14 +326,10 @@ class Harness:
         self.deselected += sum(isinstance(i, GoldenItem) for i in items)
 
     # ------------------------------------------------------------------ other tests' outcomes
-    def _is_golden_nodeid(self, nodeid: str) -> bool:
-        path = Path(nodeid.split("::", 1)[0])
-        return path.suffix == ".toml" and (self.config.rootpath / path).parent.resolve() == self.scenes_dir
-
     def pytest_runtest_logreport(self, report):
         if self.is_worker:
             return
-        if self._is_golden_nodeid(report.nodeid):
+        if is_golden_report(report):
             self.golden_nodeids.add(report.nodeid)
             return
         t = self.tests.setdefault(report.nodeid, {"nodeid": report.nodeid, "outcome": "passed",
@@ -476,6 +505,8 @@ class GoldenItem(pytest.Item):
         self.pass_name, self.setup_error, self.raw = pass_name, setup_error, raw
         self.text, self.disabled, self.harness = text, disabled, harness
         self.scene_name = self.path.stem
+        self.user_properties.append((GOLDEN_PROPERTY, f"{self.scene_name}-{pass_name}"))
+        self.add_marker(pytest.mark.golden)
 
     def runtest(self):
         self.harness.run_item(self)

@@ -82,10 +82,11 @@ def project(pytester):
     return pytester, fakes
 
 
-def add_scene(pytester, fakes, name, body="", golden="same", golden_body=None):
-    """Write scenes/NAME.toml and (unless golden is None) its golden, rendered by the fake
-    from ``golden_body`` (default: the same fixture). ``golden="stale"`` records a wrong hash."""
-    path = pytester.path / "scenes" / f"{name}.toml"
+def add_scene(pytester, fakes, name, body="", golden="same", golden_body=None, scenes=None):
+    """Write scenes/NAME.toml (or ``scenes``/NAME.toml) and (unless golden is None) its golden,
+    rendered by the fake from ``golden_body`` (default: the same fixture). ``golden="stale"``
+    records a wrong hash."""
+    path = (scenes or pytester.path / "scenes") / f"{name}.toml"
     path.write_text(body)
     if golden is None:
         return path
@@ -309,3 +310,30 @@ def test_xdist_loadgroup_keeps_each_scene_on_one_worker(project):
     for r in results(pytester)["comparisons"]:
         workers.setdefault(r["scene"], set()).add(r["worker"])
     assert all(len(w) == 1 for w in workers.values())
+
+
+def test_scenes_outside_the_rootdir_are_golden_tests(project, tmp_path_factory):
+    """Issue 10 section 5: the verdict does not depend on where pytest's rootdir is."""
+    pytester, fakes = project
+    outside = tmp_path_factory.mktemp("elsewhere") / "scenes"
+    outside.mkdir()
+    assert not outside.is_relative_to(pytester.path)
+    add_scene(pytester, fakes, "alpha", "[fake]\n", scenes=outside)
+    add_scene(pytester, fakes, "beta", "[fake]\n", scenes=outside)
+    pytester.makepyfile(test_other="def test_x():\n    pass\n")
+    for args in ((f"--scenes-dir={outside}",), ("--scenes-dir", str(outside), str(outside), "test_other.py")):
+        res = pytester.runpytest_inprocess(*args)
+        assert res.ret == pytest.ExitCode.OK, res.stdout.str()
+        res.assert_outcomes(passed=5)
+        out = res.stdout.str()
+        assert "no golden test ran" not in out and "comparisons: pass 4" in out
+        data = results(pytester)
+        assert [t["nodeid"] for t in data["tests"]] == ["test_other.py::test_x"]   # golden time not "numeric"
+        assert {(r["scene"], r["status"]) for r in data["comparisons"]} == {("alpha", "pass"), ("beta", "pass")}
+    res = pytester.runpytest_inprocess(f"--scenes-dir={outside}", "-k", "alpha")
+    assert res.ret == pytest.ExitCode.OK
+    res.assert_outcomes(passed=2, deselected=3)
+    assert "Nothing was compared" not in res.stdout.str()        # some ran: not "all deselected"
+    res = pytester.runpytest_inprocess(f"--scenes-dir={outside}", "-m", "not golden")
+    assert res.ret == pytest.ExitCode.OK
+    res.stdout.fnmatch_lines(["*Nothing was compared: all 4 golden tests of the 2 fixtures were deselected*"])
