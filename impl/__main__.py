@@ -1,7 +1,8 @@
 """Command line: ``python -m impl render SCENE.toml -o out.png|out.exr [--pass P] [--ssaa N]``.
 
-Bad input (a fixture that fails validation, an unknown pass, an unwritable output) exits with
-status 2 and one line on stderr naming the problem and the fix.
+Bad input (a fixture that fails validation, an unknown pass, an unwritable output) and a
+missing optional dependency (OpenImageIO for images, pyvista for mesh files: the ``io`` extra)
+exit with status 2 and one line on stderr naming the problem and the fix.
 """
 from __future__ import annotations
 
@@ -30,6 +31,7 @@ def _fail(message: str) -> int:
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
+    from impl.optional import MissingDependency
     from impl.render import render, write_image
     from impl.scene import load_scene
 
@@ -45,7 +47,7 @@ def main(argv=None) -> int:
                      f"tests/scenes/ch15_sphere_lit.toml")
     try:
         scene = load_scene(args.scene)
-    except ValueError as exc:  # SceneError names the file, key and fix
+    except (ValueError, MissingDependency) as exc:  # SceneError names the file, key and fix
         return _fail(" ".join(str(exc).split()))
     start = time.perf_counter()
     print(f"rendering {scene.name}: {scene.image.width}x{scene.image.height}, "
@@ -53,7 +55,7 @@ def main(argv=None) -> int:
     try:
         result = render(scene, ssaa=args.ssaa)
         write_image(args.output, result, args.pass_name)
-    except ValueError as exc:
+    except (ValueError, MissingDependency) as exc:
         return _fail(" ".join(str(exc).split()))
     stats = result.stats
     print(f"wrote {args.output} ({args.pass_name}): {stats['triangles_drawn']}/"

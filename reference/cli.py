@@ -1,7 +1,9 @@
 """``python -m reference render [NAME ...] [--all | --missing | --stale] [--check] [--variant V]``.
 
-Renders the goldens of the scene fixtures in ``tests/scenes/`` into ``golden/NAME/``
-(atomically), with a progress bar on stderr and a summary of what was written. ``--check``
+Renders the goldens of the scene fixtures in the project's scenes folder into its goldens
+folder, ``NAME/`` each (atomically); the folders default to the ini file's ``harness_scenes_dir``
+and ``harness_golden_dir`` (``tests/scenes`` and ``golden`` when unset), relative to the ini
+file's folder or, without one, the working directory (``reference.project``), with a progress bar on stderr and a summary of what was written. ``--check``
 re-renders into a temporary folder and reports the largest difference per pass against the
 committed golden, writing nothing; it exits 1 if any differs beyond the re-render noise
 tolerance (see ``reference.render_golden.CHECK_TOLERANCE``) or a golden is missing.
@@ -15,9 +17,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from . import goldens
-
-DEFAULT_SCENES = goldens.REPO_ROOT / "tests" / "scenes"
+from . import goldens, project
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -32,8 +32,10 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--check", action="store_true", help="re-render into a temp folder and compare; write nothing")
     r.add_argument("--variant", choices=("llvm_ad_rgb", "scalar_rgb"),
                    help="Mitsuba variant (default: llvm if it works)")
-    r.add_argument("--scenes", type=Path, default=DEFAULT_SCENES, help="fixtures folder (default tests/scenes)")
-    r.add_argument("--root", type=Path, default=Path("golden"), help="goldens folder (default golden/)")
+    r.add_argument("--scenes", type=project.resolve, default=None,
+                   help="fixtures folder (default: the ini file's harness_scenes_dir, else tests/scenes)")
+    r.add_argument("--root", type=project.resolve, default=None,
+                   help="goldens folder (default: the ini file's harness_golden_dir, else golden/)")
     return p
 
 
@@ -132,6 +134,15 @@ def run_render(args) -> int:
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
-    if args.command == "render":
-        return run_render(args)
+    if getattr(args, "scenes", 0) is None or getattr(args, "root", 0) is None:
+        where = project.find()
+        args.scenes = args.scenes or where.scenes
+        args.root = args.root or where.goldens
+    try:
+        if args.command == "render":
+            return run_render(args)
+    except ModuleNotFoundError as exc:     # the suite extra is not installed
+        print(f"error: python -m reference {args.command} needs the Python package {exc.name}, "
+              f"which is not installed; install it with: pip install \"mathprimer3d[suite]\"",
+              file=sys.stderr)
     return 2

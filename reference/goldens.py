@@ -8,8 +8,9 @@ loaded scene's ``sha256``, when ``scene_content_sha256`` differs from a hash of 
 arrays (the fixture is unchanged but ``impl.scene``/``impl.mesh`` now tessellate it
 differently), or when a pass the scene needs is absent.
 
-Relative ``root`` folders are resolved against the repository root (the folder holding the
-``reference`` package), so the harness finds the goldens whatever its working directory.
+Relative ``root`` folders are resolved against the working directory (the harness and the
+command line pass absolute folders taken from the project's ini file, ``reference.project``);
+nothing is ever resolved against where this package is installed.
 """
 from __future__ import annotations
 
@@ -26,7 +27,6 @@ import numpy as np
 
 from .exr import read_exr, read_rgb_exr, write_exr, write_png, write_rgb_exr
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
 FORMAT_VERSION = 1
 
 # G-buffer key -> (EXR channel suffixes, dtype); ids are stored as exact float32 integers.
@@ -43,8 +43,9 @@ IMAGE_FILES = {"book": "book.exr", "pbr": "pbr.exr", "pbr_variance": "pbr_varian
 
 
 def resolve_root(root: str | Path = "golden") -> Path:
-    root = Path(root)
-    return root if root.is_absolute() else REPO_ROOT / root
+    """``root`` made absolute against the working directory."""
+    root = Path(root).expanduser()
+    return root if root.is_absolute() else Path.cwd() / root
 
 
 @dataclass

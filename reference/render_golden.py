@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import goldens
+from . import goldens, project
 from .exr import linear_to_srgb8
 from .passes.book import render_book
 from .passes.gbuffer import render_gbuffer
@@ -55,10 +55,11 @@ def preview(rendered: Rendered) -> np.ndarray:
 
 
 def _repo_relative(path) -> str:
-    """The fixture's path relative to the repository (meta.json must not depend on the checkout)."""
+    """The fixture's path relative to its project's folder (the ini file's, see
+    ``reference.project``): meta.json must not depend on where the checkout lives."""
     path = Path(path).resolve()
     try:
-        return path.relative_to(goldens.REPO_ROOT).as_posix()
+        return path.relative_to(project.find(path.parent).base.resolve()).as_posix()
     except ValueError:
         return path.name
 

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..optional import require
 from .trimesh import TriMesh
 
 #: pyvista's example meshes that ship inside the package (no download needed).
@@ -19,7 +20,7 @@ PYVISTA_EXAMPLES = ("airplane", "ant", "nut", "sphere", "globe")
 
 
 def _from_polydata(data, source):
-    import pyvista
+    pyvista = require("pyvista", "reading and writing mesh files")
 
     if not isinstance(data, pyvista.PolyData):
         data = data.extract_surface()
@@ -43,7 +44,7 @@ def _from_polydata(data, source):
 
 def read_mesh(path) -> TriMesh:
     """Read a triangle mesh (OBJ, PLY, STL, VTK...); polygons are triangulated (fan)."""
-    import pyvista
+    pyvista = require("pyvista", "reading and writing mesh files")
 
     path = Path(path)
     if not path.is_file():
@@ -103,6 +104,7 @@ def load_pyvista_example(name) -> TriMesh:
     """One of pyvista's bundled example meshes (``PYVISTA_EXAMPLES``), offline."""
     if name not in PYVISTA_EXAMPLES:
         raise ValueError(f"load_pyvista_example: expected one of {PYVISTA_EXAMPLES}, got {name!r}")
+    require("pyvista", "loading pyvista's example meshes")
     from pyvista import examples
 
     return _from_polydata(getattr(examples, f"load_{name}")(), f"pyvista example {name!r}")

@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..optional import require
+
 PASSES = ("color", "depth", "normal", "uv", "id")
 
 
@@ -62,7 +64,7 @@ def pass_image(result, pass_name: str = "color", display: bool = False) -> tuple
 
 def write_image(path, result, pass_name: str = "color") -> Path:
     """Write one pass of ``result`` to ``path`` (.exr: raw float32; .png: 8-bit, see module doc)."""
-    import OpenImageIO as oiio
+    oiio = require("OpenImageIO", "writing PNG/EXR images")
 
     path = Path(path)
     suffix = path.suffix.lower()

@@ -11,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..optional import require
+
 BUILTIN_VERSION = "1"
 
 # Quadrant colours of builtin:quadrants, as seen on the texture (top-left origin).
@@ -84,7 +86,7 @@ def read_texture(path: Path) -> np.ndarray:
     float kept; colour and alpha exactly as stored (straight alpha: OpenImageIO would otherwise
     premultiply PNG colours by alpha). Grey becomes RGB, grey+alpha becomes RGBA.
     Returns float32 (H, W, 3|4)."""
-    import OpenImageIO as oiio
+    oiio = require("OpenImageIO", f"reading the image texture {path}")
 
     config = oiio.ImageSpec()
     config.attribute("oiio:UnassociatedAlpha", 1)

@@ -1,7 +1,13 @@
 """pytest plugin: every scene fixture becomes one golden test per pass, and the session ends
 with an HTML report (``reports/``), also when tests fail, also under pytest-xdist.
 
-Registered by ``tests/conftest.py`` (``pytest_plugins = ["reference.harness.plugin"]``).
+Registered for every project that installs the package by the ``pytest11`` entry point
+``reference.harness.plugin`` (the module's own name, so a conftest's ``pytest_plugins =
+["reference.harness.plugin"]`` or ``-p reference.harness.plugin`` loads it once). It is active
+in a session when ``--scenes-dir`` is given, the ini file sets ``harness_scenes_dir``, or the
+default scenes folder ``tests/scenes`` exists; otherwise it only registers its options.
+Folders: command-line options relative to the working directory, ini values relative to the
+ini file's folder (pytest's rootdir without one).
 
 * Collection: each ``<scenes dir>/NAME.toml`` yields ``test_golden[NAME-gbuffer]``,
   ``test_golden[NAME-book]`` and, where the fixture has ``[pbr]``, ``test_golden[NAME-pbr]``
@@ -34,6 +40,7 @@ from pathlib import Path
 
 import pytest
 
+from reference import project
 from reference.goldens import scene_content_sha256
 
 from . import options, report
@@ -64,9 +71,10 @@ def pytest_addoption(parser):
     group.addoption("--scenes-dir", default=None, help="scene fixtures folder (ini harness_scenes_dir)")
     group.addoption("--golden-dir", default=None, help="goldens folder (ini harness_golden_dir)")
     group.addoption("--report-dir", default=None, help="HTML report folder (ini harness_report_dir)")
-    parser.addini("harness_scenes_dir", "scene fixtures folder", default="tests/scenes")
-    parser.addini("harness_golden_dir", "goldens folder", default="golden")
-    parser.addini("harness_report_dir", "report folder", default="reports")
+    # "" = unset: the default of reference.project.DEFAULTS (tests/scenes, golden, reports)
+    parser.addini("harness_scenes_dir", "scene fixtures folder (default tests/scenes)", default="")
+    parser.addini("harness_golden_dir", "goldens folder (default golden)", default="")
+    parser.addini("harness_report_dir", "report folder (default reports)", default="")
     parser.addini("harness_scene_loader", "module:function loading a fixture",
                   default="impl.scene:load_scene")
     parser.addini("harness_renderer", "module:function rendering a Scene (contract E)",
@@ -78,6 +86,8 @@ def pytest_addoption(parser):
 def pytest_configure(config):
     config.addinivalue_line("markers", "golden: a golden-image comparison of the harness "
                                        "(-m golden / -m 'not golden')")
+    if not harness_wanted(config):
+        return
     harness = Harness(config)
     _include_scenes(config, harness.scenes_dir)
     config.pluginmanager.register(harness, "golden-harness")
@@ -85,22 +95,30 @@ def pytest_configure(config):
         config.pluginmanager.register(XdistMerge(harness), "golden-harness-xdist")
 
 
+def _active_harness(request) -> "Harness":
+    harness = request.config.pluginmanager.get_plugin("golden-harness")
+    if harness is None:
+        pytest.skip("the golden harness is not active in this session (no --scenes-dir, no "
+                    "harness_scenes_dir in the ini file, no tests/scenes folder)")
+    return harness
+
+
 @pytest.fixture
 def golden_report_dir(request) -> Path:
     """The report folder of this session (where the browser check drops its screenshot)."""
-    return request.config.pluginmanager.get_plugin("golden-harness").report_dir
+    return _active_harness(request).report_dir
 
 
 @pytest.fixture
 def golden_dir(request) -> Path:
     """The goldens folder this session compares against (``--golden-dir``)."""
-    return request.config.pluginmanager.get_plugin("golden-harness").golden_dir
+    return _active_harness(request).golden_dir
 
 
 @pytest.fixture
 def scenes_dir(request) -> Path:
     """The scene fixtures folder of this session (``--scenes-dir``)."""
-    return request.config.pluginmanager.get_plugin("golden-harness").scenes_dir
+    return _active_harness(request).scenes_dir
 
 
 def option_path(config, option: str, ini: str) -> Path:
@@ -110,10 +128,16 @@ def option_path(config, option: str, ini: str) -> Path:
     value = config.getoption(option)
     base = config.invocation_params.dir
     if not value:
-        value = config.getini(ini)
+        value = config.getini(ini) or project.DEFAULTS[ini]
         base = config.inipath.parent if config.inipath else config.rootpath
     p = Path(value).expanduser()
     return (p if p.is_absolute() else base / p).resolve()
+
+
+def harness_wanted(config) -> bool:
+    """Whether this session runs the harness (see the module docstring)."""
+    return bool(config.getoption("scenes_dir") or config.getini("harness_scenes_dir")) \
+        or option_path(config, "scenes_dir", "harness_scenes_dir").is_dir()
 
 
 def _include_scenes(config, scenes_dir: Path) -> None:

@@ -196,7 +196,7 @@ def test_a_scene_without_objects_renders_the_background():
 def test_meta_scene_path_is_relative_to_the_repository():
     """meta.json must not record where this checkout happens to live."""
     from reference.render_golden import _repo_relative
-    assert _repo_relative(goldens.REPO_ROOT / "tests" / "scenes" / "ch15_ssaa.toml") == "tests/scenes/ch15_ssaa.toml"
+    assert _repo_relative(REPO / "tests" / "scenes" / "ch15_ssaa.toml") == "tests/scenes/ch15_ssaa.toml"
     assert _repo_relative("/elsewhere/fixture.toml") == "fixture.toml"
-    meta = json.loads((goldens.REPO_ROOT / "golden" / "ch15_ssaa" / "meta.json").read_text())
+    meta = json.loads((REPO / "golden" / "ch15_ssaa" / "meta.json").read_text())
     assert meta["scene_path"] == "tests/scenes/ch15_ssaa.toml"
