@@ -1,7 +1,8 @@
 """impl's optional dependencies: the file formats (``pip install "mathprimer3d[io]"``).
 
 impl's math, geometry, meshes and rendering need only numpy and numba. Writing PNG/EXR files
-and reading image textures need OpenImageIO; reading and writing mesh files need pyvista.
+and reading image textures need OpenImageIO; pyvista's bundled example meshes need pyvista
+(OBJ and PLY files are read and written by impl.mesh itself).
 :func:`require` imports one of them or raises :class:`MissingDependency`, whose one-line
 message names what needed it and the ``pip install`` that fixes it.
 """

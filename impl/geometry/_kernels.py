@@ -83,7 +83,10 @@ def book_ray_triangle(ox, oy, oz, dx, dy, dz, ax, ay, az, bx, by, bz, cx, cy, cz
 
 @njit(cache=True)
 def _woo_axis(org, delta, lo, hi):
-    """One axis of Woo's test: ``(t, normal_sign, outside, miss)``."""
+    """One axis of Woo's test: ``(t, normal_sign, outside, miss)``; a NaN anywhere is a miss
+    (as the triangle, sphere and plane tests: no comparison with NaN succeeds)."""
+    if org != org or delta != delta or lo != lo or hi != hi:
+        return 0.0, 0.0, True, True
     if org < lo:
         t = lo - org
         if t > delta:

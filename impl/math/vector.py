@@ -42,8 +42,10 @@ def magnitude_squared(v):
 
 
 def _max_abs(v):
+    """(max |v_i|, the divisor that scales v into [-1, 1]: 1 where that maximum is 0 or inf, so
+    an infinite component keeps the magnitude inf instead of inf/inf = NaN)."""
     s = np.max(np.abs(v), axis=-1)
-    return s, np.where(s > 0, s, 1)
+    return s, np.where((s > 0) & (s < np.inf), s, 1)
 
 
 def magnitude(v):

@@ -67,6 +67,11 @@ def _uv_grid(columns, rows):
     return u.ravel(), v.ravel()
 
 
+def _quad_triangles(size=(1.0, 1.0)):
+    _pair("size", size)
+    return 2
+
+
 def quad(size=(1.0, 1.0)):
     """Quad in the XY plane at z = 0, front face toward -z; uv (0,0) top-left (+y up, -x left)."""
     w, h = _pair("size", size) / 2
@@ -76,27 +81,47 @@ def quad(size=(1.0, 1.0)):
     return TriMesh(positions, [[0, 1, 2], [0, 2, 3]], normals, uvs)
 
 
-def plane(size=(1.0, 1.0), segments=(1, 1)):
-    """Grid in the XZ plane at y = 0, front face +y; u grows with +x, v with -z."""
-    sx, sz = _pair("size", size)
+def _plane_segments(segments):
     pair = (segments, segments) if np.ndim(segments) == 0 else tuple(segments)
     if len(pair) != 2:
         raise ValueError(f"segments: expected an integer or a pair (nx, nz), got {segments!r}")
-    nx, nz = pair
-    _positive("segments[0]", nx, integer=True)
-    _positive("segments[1]", nz, integer=True)
+    return _positive("segments[0]", pair[0], integer=True), _positive("segments[1]", pair[1], integer=True)
+
+
+def _plane_triangles(size=(1.0, 1.0), segments=(1, 1)):
+    _pair("size", size)
+    nx, nz = _plane_segments(segments)
+    return 2 * int(nx) * int(nz)
+
+
+def plane(size=(1.0, 1.0), segments=(1, 1)):
+    """Grid in the XZ plane at y = 0, front face +y; u grows with +x, v with -z."""
+    sx, sz = _pair("size", size)
+    nx, nz = _plane_segments(segments)
     u, v = _uv_grid(nx, nz)
     positions = np.stack([(u - 0.5) * sx, np.zeros_like(u), (0.5 - v) * sz], 1)
     normals = np.tile([0.0, 1.0, 0.0], (len(u), 1))
     return TriMesh(positions, _grid_indices(nx, nz), normals, np.stack([u, v], 1))
 
 
-def box(size=1.0):
-    """Axis-aligned box, 24 vertices (4 per face, detached), face normals, uv square per face."""
-    half = np.asarray(size, dtype=np.float64) / 2
+def _box_half(size):
+    try:
+        half = np.asarray(size, dtype=np.float64) / 2
+    except (TypeError, ValueError):
+        half = np.full(2, np.nan)
     if half.shape not in ((), (3,)) or not np.all(np.isfinite(half)) or np.any(half <= 0):
         raise ValueError(f"size: expected a positive number or (sx, sy, sz), got {size!r}")
-    half = np.broadcast_to(half, (3,))
+    return np.broadcast_to(half, (3,))
+
+
+def _box_triangles(size=1.0):
+    _box_half(size)
+    return 12
+
+
+def box(size=1.0):
+    """Axis-aligned box, 24 vertices (4 per face, detached), face normals, uv square per face."""
+    half = _box_half(size)
     x, y, z = np.eye(3)
     # (outward normal, right, down) as seen by a viewer outside the face: cross(right, down) = n.
     faces = [(-z, x, -y), (z, -x, -y), (x, z, -y), (-x, -z, -y), (y, x, -z), (-y, -x, -z)]
@@ -110,13 +135,18 @@ def box(size=1.0):
     return TriMesh(positions, indices, normals, uvs)
 
 
+def _sphere_triangles(radius=1.0, rings=16, segments=32):
+    _positive("radius", radius)
+    _positive("rings", rings, integer=True, minimum=2)
+    _positive("segments", segments, integer=True, minimum=3)
+    return 2 * int(rings) * int(segments)
+
+
 def uv_sphere(radius=1.0, rings=16, segments=32):
     """Latitude-longitude sphere; v = 0 at the north pole (+y), u grows toward +x on the
     -z side; a seam column of duplicated vertices at u = 0 / 1, one pole vertex per segment
     (with the u of its triangle's middle)."""
-    _positive("radius", radius)
-    _positive("rings", rings, integer=True, minimum=2)
-    _positive("segments", segments, integer=True, minimum=3)
+    _sphere_triangles(radius, rings, segments)
     u, v = _uv_grid(segments, rings)
     theta, phi = np.pi * v, 2 * np.pi * u
     normals = np.stack([np.sin(theta) * np.cos(phi), np.cos(theta), np.sin(theta) * np.sin(phi)], 1)
@@ -158,11 +188,15 @@ def _merge(parts):
     return TriMesh(np.vstack(positions), np.vstack(indices), np.vstack(normals), np.vstack(uvs))
 
 
+def _cylinder_triangles(radius=1.0, height=2.0, segments=32):
+    _positive("radius", radius), _positive("height", height)
+    return 4 * int(_positive("segments", segments, integer=True, minimum=3))
+
+
 def cylinder(radius=1.0, height=2.0, segments=32):
     """Cylinder along y from -height/2 to height/2 with flat caps (hard edges: the caps have
     their own vertices); the side's u wraps around like ``uv_sphere``, v = 0 at the top."""
-    _positive("radius", radius), _positive("height", height)
-    _positive("segments", segments, integer=True, minimum=3)
+    _cylinder_triangles(radius, height, segments)
     u, v = _uv_grid(segments, 1)
     phi = 2 * np.pi * u
     normals = _close_seam(np.stack([np.cos(phi), np.zeros_like(phi), np.sin(phi)], 1), segments, 1)
@@ -171,11 +205,15 @@ def cylinder(radius=1.0, height=2.0, segments=32):
     return _merge([side, _disc(height / 2, radius, segments, True), _disc(-height / 2, radius, segments, False)])
 
 
+def _cone_triangles(radius=1.0, height=2.0, segments=32):
+    _positive("radius", radius), _positive("height", height)
+    return 2 * int(_positive("segments", segments, integer=True, minimum=3))
+
+
 def cone(radius=1.0, height=2.0, segments=32):
     """Cone along y: apex at +height/2, base disc at -height/2. The side has one apex vertex
     per segment (normal of the slant at the segment's middle) so Gouraud shading is smooth."""
-    _positive("radius", radius), _positive("height", height)
-    _positive("segments", segments, integer=True, minimum=3)
+    _cone_triangles(radius, height, segments)
     slant = np.hypot(radius, height)
     k = np.arange(segments + 1)
     phi_base = 2 * np.pi * k / segments
@@ -197,12 +235,16 @@ def cone(radius=1.0, height=2.0, segments=32):
     return _merge([side, _disc(-height / 2, radius, segments, False)])
 
 
+def _torus_triangles(major_radius=1.0, minor_radius=0.25, major_segments=32, minor_segments=16):
+    _positive("major_radius", major_radius), _positive("minor_radius", minor_radius)
+    return 2 * int(_positive("major_segments", major_segments, integer=True, minimum=3)) * int(
+        _positive("minor_segments", minor_segments, integer=True, minimum=3))
+
+
 def torus(major_radius=1.0, minor_radius=0.25, major_segments=32, minor_segments=16):
     """Torus around the y axis; u follows the major circle like ``uv_sphere``, v the tube
     from its top (v = 0 at the outer top, going outward and down)."""
-    _positive("major_radius", major_radius), _positive("minor_radius", minor_radius)
-    _positive("major_segments", major_segments, integer=True, minimum=3)
-    _positive("minor_segments", minor_segments, integer=True, minimum=3)
+    _torus_triangles(major_radius, minor_radius, major_segments, minor_segments)
     u, v = _uv_grid(major_segments, minor_segments)
     phi, psi = 2 * np.pi * u, np.pi / 2 - 2 * np.pi * v
     normals = np.stack([np.cos(psi) * np.cos(phi), np.sin(psi), np.cos(psi) * np.sin(phi)], 1)
@@ -230,13 +272,16 @@ def _orient_outward(positions, indices):
     return indices
 
 
+def _icosphere_triangles(radius=1.0, subdivisions=2):
+    _positive("radius", radius)
+    return 20 * 4 ** int(_positive("subdivisions", subdivisions, integer=True, minimum=0))
+
+
 def icosphere(radius=1.0, subdivisions=2):
     """Subdivided icosahedron (each level splits a triangle into 4), projected on the sphere.
     Spherical uvs as ``uv_sphere``; vertices are duplicated along the u seam and per pole.
     Triangles crossing the seam keep u continuous by running past 1 (sample with repeat)."""
-    _positive("radius", radius)
-    if not isinstance(subdivisions, (int, np.integer)) or subdivisions < 0:
-        raise ValueError(f"subdivisions: expected an integer >= 0, got {subdivisions!r}")
+    _icosphere_triangles(radius, subdivisions)
     positions, faces = _icosahedron()
     for _ in range(subdivisions):
         edges = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), 1)
@@ -264,6 +309,10 @@ def icosphere(radius=1.0, subdivisions=2):
     return mesh.remove_unused_vertices()
 
 
+def _teapot_triangles(subdivisions=8):
+    return 64 * int(_positive("subdivisions", subdivisions, integer=True)) ** 2
+
+
 def teapot(subdivisions=8):
     """The Utah teapot (Newell's 32 Bezier patches, 306 control points, ``impl.mesh.teapot_data``)
     in its own units (body radius 2, height 3.15), y-up, base at y = 0, spout toward +x.
@@ -274,8 +323,7 @@ def teapot(subdivisions=8):
     Vertex normals are the angle-weighted average over *all* coincident corners, so
     shading is smooth across patch seams and at the poles.
     """
-    if not isinstance(subdivisions, (int, np.integer)) or subdivisions < 1:
-        raise ValueError(f"subdivisions: expected an integer >= 1, got {subdivisions!r}")
+    _teapot_triangles(subdivisions)
     n = subdivisions
     grid = _teapot.evaluate_patches(n)                       # (32, n+1, n+1, 3) z-up
     positions = grid[..., [0, 2, 1]].reshape(-1, 3)          # z-up -> y-up (x, z, y)
@@ -308,6 +356,21 @@ def teapot(subdivisions=8):
     return mesh
 
 
+#: generator name -> its argument checks, returning the triangles it makes (an upper bound:
+#: before pole and seam triangles are dropped) without building anything.
+_TRIANGLE_COUNTS = {"box": _box_triangles, "plane": _plane_triangles, "quad": _quad_triangles,
+                    "sphere": _sphere_triangles, "icosphere": _icosphere_triangles,
+                    "cylinder": _cylinder_triangles, "cone": _cone_triangles, "torus": _torus_triangles,
+                    "teapot": _teapot_triangles}
+
+
+def triangle_count(kind, **params):
+    """Triangles ``GENERATORS[kind](**params)`` would make (at most), checking ``params`` as the
+    generator does (ValueError / TypeError), without building the mesh: callers compare it with
+    a size limit first (icosphere: 20 * 4^subdivisions, teapot: 64 * subdivisions^2, ...)."""
+    return _TRIANGLE_COUNTS[kind](**params)
+
+
 GENERATORS = {
     "box": box,
     "plane": plane,
@@ -320,5 +383,5 @@ GENERATORS = {
     "teapot": teapot,
 }
 
-__all__ = ["GENERATORS", "box", "cone", "cylinder", "icosphere", "plane", "quad", "teapot", "torus",
+__all__ = ["GENERATORS", "triangle_count", "box", "cone", "cylinder", "icosphere", "plane", "quad", "teapot", "torus",
            "uv_sphere"]

@@ -1,9 +1,14 @@
-"""Reading meshes (OBJ, PLY, and what else VTK reads) through pyvista; writing OBJ and PLY.
+"""Reading and writing triangle meshes as OBJ and PLY (own readers: :mod:`impl.mesh.ply`,
+:mod:`impl.mesh.obj`); pyvista's bundled example meshes through pyvista.
 
-Positions and triangle index order are kept exactly as stored. A file written by a
-right-handed tool with counter-clockwise front faces already satisfies this package's rule
-numerically (``cross(p1 - p0, p2 - p0)`` points outward); read in the left-handed frame
-the model appears mirrored in z, which is harmless for tests and golden images.
+Positions and triangle index order are kept exactly as stored (a PLY double stays a double,
+a PLY float is its float32 value, OBJ numbers are parsed as float64). Quads are split along
+their shorter diagonal, larger polygons as fans. A broken file (truncated, a header whose counts
+do not fit the file, out-of-range indices, NaN or inf values) raises :class:`MeshFileError`
+(a ``ValueError``) before anything large is allocated; no input crashes the process.
+A file written by a right-handed tool with counter-clockwise front faces already satisfies
+this package's rule numerically (``cross(p1 - p0, p2 - p0)`` points outward); read in the
+left-handed frame the model appears mirrored in z, which is harmless for tests and golden images.
 Texture coordinates in OBJ/PLY have their origin bottom-left: v is flipped on read and
 write (``v_top_left = 1 - v_file``, 15.6). pyvista is imported lazily.
 """
@@ -13,14 +18,20 @@ from pathlib import Path
 import numpy as np
 
 from ..optional import require
+from .mesh_files import MeshFileError
+from .obj import read_obj
+from .ply import read_ply
 from .trimesh import TriMesh
+
+__all__ = ["MeshFileError", "PYVISTA_EXAMPLES", "load_pyvista_example", "read_mesh", "write_mesh"]
 
 #: pyvista's example meshes that ship inside the package (no download needed).
 PYVISTA_EXAMPLES = ("airplane", "ant", "nut", "sphere", "globe")
+READERS = {".ply": read_ply, ".obj": read_obj}
 
 
 def _from_polydata(data, source):
-    pyvista = require("pyvista", "reading and writing mesh files")
+    pyvista = require("pyvista", "loading pyvista's example meshes")
 
     if not isinstance(data, pyvista.PolyData):
         data = data.extract_surface()
@@ -42,19 +53,22 @@ def _from_polydata(data, source):
     return TriMesh(positions, faces[:, 1:], normals, uvs)
 
 
-def read_mesh(path) -> TriMesh:
-    """Read a triangle mesh (OBJ, PLY, STL, VTK...); polygons are triangulated (fan)."""
-    pyvista = require("pyvista", "reading and writing mesh files")
-
+def read_mesh(path, *, max_vertices: int | None = None, max_faces: int | None = None) -> TriMesh:
+    """Read an OBJ or PLY triangle mesh; polygons are triangulated. ``max_vertices`` /
+    ``max_faces`` reject larger files before they are read. Raises :class:`MeshFileError`
+    (also for a missing file or another suffix)."""
     path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"read_mesh: expected an existing mesh file, got {str(path)!r} (not found)")
+    reader = READERS.get(path.suffix.lower())
+    if reader is None:
+        raise MeshFileError(path, "expected a file ending in .obj or .ply",
+                            "Convert the mesh to PLY or OBJ (e.g. with meshio or Blender).")
     try:
-        data = pyvista.read(str(path))
-    except Exception as error:  # VTK reports unsupported or broken files in many ways
-        raise ValueError(f"read_mesh: could not read {str(path)!r} as a mesh ({error}); "
-                         "expected an OBJ or PLY file") from error
-    return _from_polydata(data, str(path))
+        if not path.is_file():
+            raise MeshFileError(path, "no such mesh file (not found)", "Check the path.")
+        return reader(path, max_vertices, max_faces)
+    except OSError as err:
+        raise MeshFileError(path, f"cannot be read ({err.strerror or err})",
+                            "Check the file and its permissions.") from None
 
 
 def write_mesh(path, mesh: TriMesh) -> None:

@@ -59,5 +59,6 @@ def vertex_normals(positions, indices, weighting="average"):
         raise ValueError(f"weighting: expected 'average' or 'angle', got {weighting!r}")
     corners = indices.reshape(-1)
     weighted = (normals[:, None, :] * weights[:, :, None]).reshape(-1, 3)
-    total = np.stack([np.bincount(corners, weighted[:, c], minlength=len(positions)) for c in range(3)], axis=1)
+    total = np.stack([np.bincount(corners, weighted[:, c], minlength=len(positions)) for c in range(3)],
+                     axis=1).astype(np.float64)        # bincount of no corners is int64
     return _normalize(total)

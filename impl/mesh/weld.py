@@ -9,6 +9,8 @@ join the lowest-index representative within the tolerance (a spatial hash keeps 
 expected linear time, as the book's class promises).
 """
 
+import math
+
 import numba
 import numpy as np
 
@@ -93,7 +95,8 @@ def weld_map(positions, tolerance, *, uvs=None, normals=None, min_normal_cos=Non
                     else np.zeros((len(positions), 0)))
     return _representatives(positions, extra, float(tolerance), normal_array,
                             float(min_normal_cos) if use_normals else -2.0,
-                            cell_of, order, starts, neighbours, float(tolerance) ** 2)
+                            cell_of, order, starts, neighbours,
+                            math.inf if tolerance > 1e150 else float(tolerance) ** 2)
 
 
 def delete_degenerate_triangles(mesh: TriMesh) -> TriMesh:

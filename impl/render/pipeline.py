@@ -18,9 +18,7 @@ from impl.render.frame import pack_frame_geometry
 from impl.render.pattern import BARYCENTRIC_COLOURS
 from impl.render.raster import O_SHADING, O_SHININESS, rasterize
 from impl.render.shading import pack_frame, pack_lights, shade_points
-
-MAX_SSAA = 8
-MAX_SAMPLES = 1 << 27   # ~134 M samples (about 4 GB of sample buffers)
+from impl.scene.limits import MAX_SAMPLES, MAX_SSAA
 
 
 @dataclass

@@ -14,6 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from .errors import SceneError
+from .files import file_problem
+from .limits import FIXTURE_BYTES, MAX_NESTING
 from .model import Scene
 from .objects import Context, parse_objects
 from .schema import Checker
@@ -35,16 +37,7 @@ def load_scene(path: str | Path, root: str | Path | None = None) -> Scene:
     """
     path = Path(path)
     ck = Checker(path)
-    try:
-        data = path.read_bytes()
-    except OSError as err:
-        raise SceneError(path, "(file)", "a readable scene fixture", str(err),
-                         "Check the path; fixtures live in tests/scenes/NAME.toml.") from None
-    try:
-        doc = tomllib.loads(data.decode("utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
-        raise SceneError(path, "(toml)", "valid UTF-8 TOML", f"a syntax error: {err}",
-                         "Fix the syntax at the position shown (see https://toml.io).") from None
+    data, doc = read_document(path)
     ck.table("", doc, TOP_LEVEL_KEYS)
     ctx = Context(ck, path.parent.resolve(), Path(root).resolve() if root else path.parent.resolve())
     name, chapter, description = parse_header(ck, ck.require(
@@ -74,6 +67,45 @@ def load_scene(path: str | Path, root: str | Path | None = None) -> Scene:
     if scene.pbr is not None:
         check_pbr(ck, scene)
     return scene
+
+
+def read_document(path: Path) -> tuple[bytes, dict]:
+    """The fixture's bytes and its TOML document, checked for size (limit fixture_bytes),
+    UTF-8, TOML syntax and nesting depth (MAX_NESTING) before any other code walks it."""
+    try:
+        size = path.stat().st_size
+        FIXTURE_BYTES.check(path, "(file)", size, "bytes")
+        data = path.read_bytes()
+    except (OSError, RuntimeError, ValueError) as err:
+        if isinstance(err, SceneError):
+            raise
+        raise SceneError(path, "(file)", "a readable scene fixture", file_problem(err),
+                         "Check the path; fixtures live in tests/scenes/NAME.toml.") from None
+    try:
+        doc = tomllib.loads(data.decode("utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
+        raise SceneError(path, "(toml)", "valid UTF-8 TOML", f"a syntax error: {err}",
+                         "Fix the syntax at the position shown (see https://toml.io).") from None
+    except RecursionError:
+        raise SceneError(path, "(toml)", f"arrays and tables nested at most {MAX_NESTING} deep",
+                         "deeper nesting", "Flatten the nested arrays.") from None
+    check_nesting(path, doc)
+    return data, doc
+
+
+def check_nesting(path: Path, doc: dict) -> None:
+    """Reject values nested deeper than MAX_NESTING (walked without recursion)."""
+    stack = [(doc, "", 0)]
+    while stack:
+        value, key, depth = stack.pop()
+        if depth > MAX_NESTING:
+            raise SceneError(path, key or "(toml)", f"arrays and tables nested at most {MAX_NESTING} deep",
+                             f"more than {MAX_NESTING} levels", "Flatten the nested arrays.")
+        items = value.items() if isinstance(value, dict) else enumerate(value) if isinstance(value, list) else ()
+        for name, child in items:
+            if isinstance(child, (dict, list)):
+                child_key = f"{key}[{name}]" if isinstance(name, int) else f"{key}.{name}".lstrip(".")
+                stack.append((child, child_key, depth + 1))
 
 
 def free_table(ck: Checker, key: str, value) -> dict:

@@ -9,23 +9,24 @@ from pathlib import Path
 
 import numpy as np
 
-from impl.mesh.generators import GENERATORS
-from impl.mesh.io import read_mesh
+from impl.mesh.generators import GENERATORS, triangle_count
+from impl.mesh.io import MeshFileError, read_mesh
 from impl.mesh.normals import vertex_normals
 from impl.mesh.strips import fan_to_triangles, strip_to_triangles
 from impl.mesh.trimesh import TriMesh
 from impl.mesh.weld import weld
 
 from .files import resolve_inside
+from .limits import MAX_ARRAY_COPIES, MESH_FACES, MESH_VERTICES, OBJECT_TRIANGLES, SCENE_TRIANGLES, TEXTURE_PIXELS
 from .model import BarycentricPattern, Material, Object, Texture
+from .errors import SceneError
 from .schema import Checker
 from .sections import parse_orientation
-from .textures import BUILTINS, builtin, read_texture
+from .textures import BUILTINS, TexturePixelsError, builtin, read_texture
 
 GENERATOR_NAMES = tuple(sorted(GENERATORS))     # contract A: box, cone, ..., torus
 INLINE_KINDS = ("triangles", "strip", "fan")
 MESH_KINDS = GENERATOR_NAMES + ("file",) + INLINE_KINDS
-MAX_ARRAY_COPIES = 10000
 
 OBJECT_KEYS = {"name", "group", "mesh", "params", "file", "vertices", "indices", "uvs",
                "vertex_normals", "normals", "weld", "position", "orientation", "quaternion",
@@ -58,8 +59,12 @@ def parse_objects(ctx: Context, entries: list[dict]) -> list[Object]:
     """All ``[[objects]]`` entries, arrays expanded, in fixture order (id = index + 1)."""
     objects: list[Object] = []
     ids: dict[str, int] = {}                       # name -> object id (1-based, arrays expanded)
+    triangles = 0
     for k, table in enumerate(entries):
-        for obj in parse_object(ctx, f"objects[{k}]", table, default_name=f"object{len(objects) + 1}"):
+        copies = parse_object(ctx, f"objects[{k}]", table, default_name=f"object{len(objects) + 1}")
+        triangles += len(copies) * len(copies[0].indices)
+        SCENE_TRIANGLES.check(ctx.ck.file, f"objects[{k}]", triangles, "triangles up to this object")
+        for obj in copies:
             if obj.name in ids:
                 ctx.ck.fail(f"objects[{k}].name", "a name not used by another object", obj.name,
                             f"Object {ids[obj.name]} already has this name; pick another one.")
@@ -151,10 +156,13 @@ def build_mesh(ctx: Context, key: str, t: dict, kind: str):
                               'Add file = "meshes/name.ply" (or .obj).'), ctx.base, ctx.root, (".ply", ".obj"))
         ctx.use_file(path)
         try:
-            mesh = read_mesh(path)
-        except (ValueError, OSError) as err:
-            ck.fail(f"{key}.file", "a readable OBJ or PLY triangle mesh", f'"{t["file"]}" ({err})',
-                    "Re-export the mesh as triangles.", described=True)
+            mesh = read_mesh(path, max_vertices=MESH_VERTICES.value(), max_faces=MESH_FACES.value())
+        except MeshFileError as err:
+            if err.limit is not None:
+                (MESH_VERTICES if err.limit == "vertices" else MESH_FACES).check(
+                    ck.file, f"{key}.file", err.asked, f'declared by "{t["file"]}"')
+            ck.fail(f"{key}.file", "a readable OBJ or PLY triangle mesh", f'"{t["file"]}" ({err.problem})',
+                    err.fix, described=True)
         positions, indices, normals, uvs = mesh.positions, mesh.indices, mesh.normals, mesh.uvs
     else:
         mesh = generate(ck, key, kind, t.get("params", {}))
@@ -167,6 +175,11 @@ def build_mesh(ctx: Context, key: str, t: dict, kind: str):
         tol = ck.number(f"{key}.weld", t["weld"], lo=0, fix="Use a welding distance >= 0, e.g. 1e-6.")
         welded = weld(TriMesh(positions, indices, normals, uvs), tol)
         positions, indices, normals, uvs = welded.positions, welded.indices, welded.normals, welded.uvs
+    if len(indices) == 0:
+        ck.fail(f"{key}.mesh", "a mesh with at least one triangle", "no triangles" + (
+            f" (welding with weld = {t['weld']} merged every triangle away)" if "weld" in t else ""),
+                "Use a smaller weld tolerance, or give the object non-degenerate triangles.", described=True)
+    OBJECT_TRIANGLES.check(ck.file, f"{key}.mesh", len(indices))
     if mode == "none":
         normals = None
     elif mode in ("average", "angle"):
@@ -212,8 +225,12 @@ def generate(ck: Checker, key: str, kind: str, params):
     t = ck.table(f"{key}.params", params, inspect.signature(gen).parameters)
     kwargs = {k: tuple(v) if isinstance(v, list) else v for k, v in t.items()}
     try:
+        OBJECT_TRIANGLES.check(ck.file, f"{key}.params", triangle_count(kind, **kwargs),
+                               f"triangles the {kind} generator makes for these params")
         return gen(**kwargs)
     except (ValueError, TypeError) as err:
+        if isinstance(err, SceneError):
+            raise
         ck.fail(f"{key}.params", f"valid arguments of the {kind} generator", params,
                 f"The generator said: {err}")
 
@@ -283,7 +300,10 @@ def load_texture(ctx: Context, key: str, value) -> tuple[Path, np.ndarray]:
         ctx.use_file(path)
     if source not in ctx.textures:
         try:
-            texels = builtin(name) if source.startswith("builtin:") else read_texture(path)
+            texels = builtin(name) if source.startswith("builtin:") else read_texture(
+                path, max_pixels=TEXTURE_PIXELS.value())
+        except TexturePixelsError as err:
+            TEXTURE_PIXELS.check(ck.file, key, err.pixels, f'{err.width} x {err.height} in "{source}"')
         except (ValueError, OSError) as err:
             ck.fail(key, "a readable image", f'"{source}" ({err})', "Re-save it as 8-bit PNG.",
                     described=True)

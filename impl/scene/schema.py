@@ -13,8 +13,16 @@ from pathlib import Path
 import numpy as np
 
 from .errors import SceneError, show
+from .limits import MAX_MAGNITUDE
 
-MAX_RESOLUTION = 4096     # documented limit of image.width / image.height
+FINITE = f"finite, |x| <= {MAX_MAGNITUDE:g}"
+
+
+def is_number(v) -> bool:
+    """An int or float (not bool), finite and within MAX_MAGNITUDE (so that squares, products
+    and norms of fixture values cannot overflow)."""
+    return (not isinstance(v, bool) and isinstance(v, (int, float))
+            and math.isfinite(v) and abs(v) <= MAX_MAGNITUDE)
 
 
 class Checker:
@@ -57,10 +65,11 @@ class Checker:
     # -- scalars -------------------------------------------------------------------------
     def number(self, key: str, value, *, lo=None, hi=None, lo_open=False, hi_open=False,
                fix: str = "") -> float:
-        """A finite number (int or float, not bool) inside the given interval."""
+        """A finite number (int or float, not bool, |x| <= MAX_MAGNITUDE) inside the interval."""
         what = "a number" + interval(lo, hi, lo_open, hi_open)
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            self.fail(key, what, value, " ".join(filter(None, ("Write a plain finite number.", fix))))
+        if not is_number(value):
+            self.fail(key, f"{what} ({FINITE})", value,
+                      " ".join(filter(None, (f"Write a plain number, {FINITE}.", fix))))
         if ((lo is not None and (value <= lo if lo_open else value < lo))
                 or (hi is not None and (value >= hi if hi_open else value > hi))):
             self.fail(key, what, value, fix or f"Use a value{interval(lo, hi, lo_open, hi_open)}.")
@@ -98,12 +107,10 @@ class Checker:
 
     # -- arrays --------------------------------------------------------------------------
     def vector(self, key: str, value, n: int, *, lo=None, what: str = "", fix: str = "") -> np.ndarray:
-        """A list of ``n`` finite numbers (each >= lo when given), as float64."""
-        what = what or f"a list of {n} numbers" + ("" if lo is None else f" >= {lo}")
+        """A list of ``n`` finite numbers (each >= lo when given, |x| <= MAX_MAGNITUDE), as float64."""
+        what = (what or f"a list of {n} numbers" + ("" if lo is None else f" >= {lo}")) + f" ({FINITE})"
         fix = fix or f"Write {n} numbers in brackets, e.g. [{', '.join(['0'] * n)}]."
-        if (not isinstance(value, list) or len(value) != n
-                or any(isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)
-                       for v in value)
+        if (not isinstance(value, list) or len(value) != n or not all(is_number(v) for v in value)
                 or (lo is not None and any(v < lo for v in value))):
             self.fail(key, what, value, fix)
         return np.array(value, dtype=np.float64)
@@ -124,14 +131,13 @@ class Checker:
 
     def rows(self, key: str, value, n: int, *, integer: bool = False, min_rows: int = 1) -> np.ndarray:
         """A list of rows of ``n`` numbers, e.g. vertices ``[[x,y,z], ...]`` -> (R, n) array."""
-        kind = "integers" if integer else "numbers"
+        kind = "integers" if integer else f"numbers ({FINITE})"
         what = f"a list of at least {min_rows} rows of {n} {kind}"
         fix = f"Write [[{', '.join(['0'] * n)}], ...] with {n} {kind} per row."
         ok = isinstance(value, list) and len(value) >= min_rows
         for row in value if ok else ():
             ok = ok and isinstance(row, list) and len(row) == n and all(
-                not isinstance(v, bool) and isinstance(v, int if integer else (int, float))
-                and (integer or math.isfinite(v)) for v in row)
+                (not isinstance(v, bool) and isinstance(v, int)) if integer else is_number(v) for v in row)
         if not ok:
             self.fail(key, what, value, fix)
         return np.array(value, dtype=np.int64 if integer else np.float64).reshape(-1, n)

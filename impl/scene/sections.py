@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from .model import Attenuation, Camera, Fog, Image, Light, Lighting, Pbr
-from .schema import MAX_RESOLUTION, Checker
+from .limits import MAX_RESOLUTION, MAX_SAMPLES, MAX_SSAA
+from .schema import Checker
 
 LIGHTING_TERMS = ("ambient", "diffuse", "specular")
 
@@ -29,8 +30,12 @@ def parse_image(ck: Checker, table: dict) -> Image:
     width = ck.integer("image.width", t.get("width", 256), lo=1, hi=MAX_RESOLUTION, fix=limit)
     height = ck.integer("image.height", t.get("height", 192), lo=1, hi=MAX_RESOLUTION, fix=limit)
     background = ck.color("image.background", t.get("background", [0.0, 0.0, 0.0]))
-    ssaa = ck.integer("image.ssaa", t.get("ssaa", 1), lo=1, hi=8,
-                      fix="Use N in 1..8 for an NxN grid of samples per pixel (1 = pixel centres).")
+    ssaa = ck.integer("image.ssaa", t.get("ssaa", 1), lo=1, hi=MAX_SSAA,
+                      fix=f"Use N in 1..{MAX_SSAA} for an NxN grid of samples per pixel (1 = pixel centres).")
+    if width * height * ssaa * ssaa > MAX_SAMPLES:
+        ck.fail("image.ssaa", f"at most {MAX_SAMPLES} samples (width x height x ssaa^2)",
+                f"{width} x {height} x {ssaa}^2 = {width * height * ssaa * ssaa}",
+                "Lower ssaa or the resolution.", described=True)
     return Image(width, height, background, ssaa)
 
 

@@ -81,11 +81,20 @@ def builtin(name: str) -> np.ndarray:
     return BUILTINS[name]()
 
 
-def read_texture(path: Path) -> np.ndarray:
+class TexturePixelsError(ValueError):
+    """An image larger than the caller's ``max_pixels`` (found from its header, not decoded)."""
+
+    def __init__(self, path, width: int, height: int, limit: int):
+        self.width, self.height, self.pixels = width, height, width * height
+        super().__init__(f"{path}: {width} x {height} = {self.pixels} pixels, more than {limit}")
+
+
+def read_texture(path: Path, max_pixels: int | None = None) -> np.ndarray:
     """Read an image file raw (no sRGB decoding): 8-bit -> byte/255, 16-bit -> value/65535,
     float kept; colour and alpha exactly as stored (straight alpha: OpenImageIO would otherwise
     premultiply PNG colours by alpha). Grey becomes RGB, grey+alpha becomes RGBA.
-    Returns float32 (H, W, 3|4)."""
+    Returns float32 (H, W, 3|4). An image of more than ``max_pixels`` pixels (per its header)
+    raises :class:`TexturePixelsError` before anything is decoded."""
     oiio = require("OpenImageIO", f"reading the image texture {path}")
 
     config = oiio.ImageSpec()
@@ -95,6 +104,11 @@ def read_texture(path: Path) -> np.ndarray:
         raise ValueError(f"cannot read image {path}: {oiio.geterror()}")
     try:
         spec = inp.spec()
+        if max_pixels is not None and spec.width * spec.height > max_pixels:
+            raise TexturePixelsError(path, spec.width, spec.height, max_pixels)
+        if spec.width < 1 or spec.height < 1 or spec.nchannels < 1 or spec.depth > 1:
+            raise ValueError(f"cannot read image {path}: {spec.width} x {spec.height} x "
+                             f"{spec.nchannels} channels, depth {spec.depth}")
         base = str(spec.format)
         fmt, scale = {"uint8": ("uint8", 255.0), "uint16": ("uint16", 65535.0)}.get(base, ("float", 1.0))
         data = inp.read_image(0, 0, 0, spec.nchannels, fmt)

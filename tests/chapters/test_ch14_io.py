@@ -1,4 +1,4 @@
-"""Mesh I/O: OBJ and PLY round trips (through pyvista/VTK) and pyvista's bundled examples."""
+"""Mesh I/O: OBJ and PLY round trips (impl.mesh.obj / impl.mesh.ply) and pyvista's bundled examples."""
 
 import numpy as np
 import pytest
@@ -7,8 +7,9 @@ from impl.mesh.generators import box, teapot, uv_sphere
 from impl.mesh.io import PYVISTA_EXAMPLES, load_pyvista_example, read_mesh, write_mesh
 from impl.mesh.topology import check_topology
 
-# VTK's readers store points, normals and uvs as float32: round trips agree to ~1e-7.
-FLOAT32 = 1e-6
+# Positions and indices come back exactly; normals are re-normalised and v is flipped twice
+# (1 - (1 - v)) on the way, which moves them by a few ulps.
+ULPS = 1e-15
 
 
 @pytest.mark.parametrize("suffix", [".obj", ".ply"])
@@ -19,9 +20,9 @@ def test_round_trip_keeps_positions_order_normals_and_uvs(tmp_path, suffix, make
     write_mesh(path, mesh)
     back = read_mesh(path)
     np.testing.assert_array_equal(back.indices, mesh.indices)
-    np.testing.assert_allclose(back.positions, mesh.positions, atol=FLOAT32)
-    np.testing.assert_allclose(back.normals, mesh.normals, atol=FLOAT32)
-    np.testing.assert_allclose(back.uvs, mesh.uvs, atol=FLOAT32)
+    np.testing.assert_array_equal(back.positions, mesh.positions)
+    np.testing.assert_allclose(back.normals, mesh.normals, rtol=0, atol=ULPS)
+    np.testing.assert_allclose(back.uvs, mesh.uvs, rtol=0, atol=ULPS)
 
 
 def test_obj_texture_coordinates_are_flipped_to_top_left(tmp_path):

@@ -95,9 +95,11 @@ def test_impl_cli_without_openimageio_exits_2_with_one_line(tmp_path, monkeypatc
     assert not (tmp_path / "out.png").exists()
 
 
-def test_mesh_files_without_pyvista_name_the_extra(tmp_path, monkeypatch):
-    from impl.mesh.io import read_mesh
-    (tmp_path / "m.ply").write_text("ply\n")
+def test_mesh_files_need_no_pyvista_but_its_examples_name_the_extra(tmp_path, monkeypatch):
+    from impl.mesh.generators import box
+    from impl.mesh.io import load_pyvista_example, read_mesh, write_mesh
     monkeypatch.setitem(sys.modules, "pyvista", None)
-    with pytest.raises(MissingDependency, match=r'reading and writing mesh files needs .*pip install "mathprimer3d\[io\]"'):
-        read_mesh(tmp_path / "m.ply")
+    write_mesh(tmp_path / "m.ply", box())             # OBJ/PLY are impl.mesh's own readers
+    assert read_mesh(tmp_path / "m.ply").triangle_count == 12
+    with pytest.raises(MissingDependency, match=r'loading pyvista\'s example meshes needs .*pip install "mathprimer3d\[io\]"'):
+        load_pyvista_example("ant")
