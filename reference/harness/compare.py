@@ -5,6 +5,12 @@ max/mean abs error, RMSE, PSNR, fraction of pixels over a tolerance, SSIM (sciki
 explicit ``data_range``, with its map), FLIP (flip-evaluator, guarded so it can never end the
 process), plus the G-buffer metrics (object-id mismatches, depth / normal / uv / albedo errors
 on id-agreeing pixels) and the statistical z-test of the ``pbr`` pass.
+
+Ties (:mod:`.ties`: pixel centres exactly on a boundary, where impl's tie rule and Mitsuba's may
+both be right) are classified from the two G-buffers and excluded from every gate they can
+flip: the id mismatch and the depth / normal / uv / albedo fractions of the ``gbuffer`` pass,
+and ``max_abs_error_stable``, ``mean_abs_error``, ``over_tolerance_fraction`` and ``ssim`` of
+the ``book`` pass (metrics with ties kept are stored as ``*_all``). ``tie_pixels`` counts them.
 """
 from __future__ import annotations
 
@@ -15,7 +21,9 @@ import numpy as np
 
 from reference.goldens import GBUFFER_LAYOUT
 
+from . import options
 from .options import NEAR_THRESHOLD_HEADROOM, Policy
+from .ties import Ties, find_ties
 
 GBUFFER_KEYS = tuple(GBUFFER_LAYOUT)        # contract E's keys, as the goldens store them
 
@@ -137,11 +145,16 @@ def _angle_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.degrees(np.arctan2(cross, dot))
 
 
-def gbuffer_metrics(test: dict, ref: dict, params: dict) -> tuple[dict, dict]:
+#: G-buffer error classes of the report's map (images.GBUFFER_CLASSES has their colours).
+CLASS_AGREE, CLASS_ID, CLASS_DEPTH, CLASS_NORMAL, CLASS_UV, CLASS_ALBEDO, CLASS_TIE = range(7)
+
+
+def gbuffer_metrics(test: dict, ref: dict, params: dict, ties: Ties | None = None) -> tuple[dict, dict]:
     """Object-id mismatch fraction over all pixels and, on pixels where both hit the same
     object, the relative depth error, shading/geometric normal angle error (degrees), uv
     error (Euclidean) and albedo error (max over channels), each as max, mean and the
-    fraction above its tolerance."""
+    fraction above its tolerance. Tie pixels (``ties``) are left out of all of them
+    (``id_mismatch_fraction_all`` keeps them) and get their own class in the error map."""
     for name, gb in (("impl", test), ("golden", ref)):
         missing = [k for k in GBUFFER_KEYS if k not in gb]
         if missing:
@@ -149,14 +162,18 @@ def gbuffer_metrics(test: dict, ref: dict, params: dict) -> tuple[dict, dict]:
     ids_t, ids_r = np.asarray(test["object_id"]), np.asarray(ref["object_id"])
     if ids_t.shape != ids_r.shape:
         raise ComparisonError(f"G-buffer: impl has shape {ids_t.shape}, golden {ids_r.shape}")
+    tie = Ties.none(ids_r.shape).mask if ties is None else ties.mask
     agree = (ids_t == ids_r) & (ids_r > 0)
     n_agree = int(agree.sum())
-    m = {"id_mismatch_fraction": float(np.mean(ids_t != ids_r)),
+    m = {"id_mismatch_fraction": float(np.mean((ids_t != ids_r) & ~tie)),
+         "id_mismatch_fraction_all": float(np.mean(ids_t != ids_r)),
+         **(ties.counts() if ties is not None else Ties.none(ids_r.shape).counts()),
          "foreground_fraction": float(np.mean(ids_r > 0)),
          "triangle_mismatch_fraction": float(np.mean(
              np.asarray(test["triangle_id"])[agree] != np.asarray(ref["triangle_id"])[agree]))
          if n_agree else 0.0}
 
+    agree &= ~tie
     t, r = ({k: np.asarray(gb[k], np.float64)[agree] for k in ("depth", "normal", "geo_normal", "uv", "albedo")}
             for gb in (test, ref))
     errors = {
@@ -178,12 +195,14 @@ def gbuffer_metrics(test: dict, ref: dict, params: dict) -> tuple[dict, dict]:
         m[f"{key}_bad_fraction"] = float(np.mean(e > tol[key])) if e.size else 0.0
 
     # An error-class map: which test each pixel fails (for the report).
-    classes = np.zeros(ids_r.shape, np.int8)
-    classes[ids_t != ids_r] = 1
-    for code, key in ((2, "depth"), (3, "normal"), (4, "uv"), (5, "albedo")):
+    classes = np.full(ids_r.shape, CLASS_AGREE, np.int8)
+    classes[ids_t != ids_r] = CLASS_ID
+    for code, key in ((CLASS_DEPTH, "depth"), (CLASS_NORMAL, "normal"), (CLASS_UV, "uv"),
+                      (CLASS_ALBEDO, "albedo")):
         full = np.zeros(ids_r.shape, bool)
         full[agree] = errors[key] > tol[key]
-        classes[full & (classes == 0)] = code
+        classes[full & (classes == CLASS_AGREE)] = code
+    classes[tie] = CLASS_TIE
     return m, {"gbuffer_errors": classes}
 
 
@@ -193,12 +212,15 @@ def normal_display(gb: dict) -> np.ndarray:
     return np.where((np.asarray(gb["object_id"]) > 0)[..., None], n * 0.5 + 0.5, 0.0)
 
 
-def stable_mask(test_gb: dict, ref_gb: dict, ssaa: int = 1) -> np.ndarray:
-    """Pixels whose object and triangle ids agree in both G-buffers (no edge tie). With
-    supersampling, sub-samples see up to half a pixel around the centre, so pixels next to a
-    silhouette (object id change in the 3x3 neighbourhood) are excluded as well."""
+def stable_mask(test_gb: dict, ref_gb: dict, ssaa: int = 1, ties: Ties | None = None) -> np.ndarray:
+    """Pixels whose object and triangle ids agree in both G-buffers (no edge tie) and that are
+    no tie of another kind (``ties``: texel ties keep their ids). With supersampling,
+    sub-samples see up to half a pixel around the centre, so pixels next to a silhouette
+    (object id change in the 3x3 neighbourhood) are excluded as well."""
     ids_t, ids_r = np.asarray(test_gb["object_id"]), np.asarray(ref_gb["object_id"])
     mask = (ids_t == ids_r) & (np.asarray(test_gb["triangle_id"]) == np.asarray(ref_gb["triangle_id"]))
+    if ties is not None:
+        mask &= ~ties.mask
     if ssaa > 1:
         pad = np.pad(ids_r, 1, mode="edge")
         h, w = ids_r.shape
@@ -264,20 +286,51 @@ def evaluate_gates(policy: Policy, metrics: dict) -> list[dict]:
     return out
 
 
+UNTIED_BOOK_METRICS = ("mean_abs_error", "over_tolerance_fraction", "ssim")
+
+
+def pass_ties(pass_name: str, impl, golden, scene=None, ssaa: int = 1,
+              gbuffer_params: dict | None = None) -> Ties | None:
+    """The ties a pass excuses (:func:`.ties.find_ties`; ``None`` without both G-buffers).
+    The G-buffer parameters are the scene's ``[compare.gbuffer]`` ones. The book pass
+    samples the pixel centre only for an odd ssaa N, so for an even N no centre tie can
+    change its colour and it excuses none."""
+    gb_t, gb_r = getattr(impl, "gbuffer", None), getattr(golden, "gbuffer", None)
+    if gb_t is None or gb_r is None:
+        return None
+    if pass_name == "book" and ssaa % 2 == 0:
+        return Ties.none(np.shape(gb_r["object_id"]))
+    if gbuffer_params is None:
+        gbuffer_params = options.resolve(getattr(scene, "compare", None) or {}, "gbuffer").params
+    return find_ties(gb_t, gb_r, gbuffer_params, scene)
+
+
 def compare_pass(pass_name: str, policy: Policy, impl, golden, *, ssaa: int = 1,
-                 spp: int | None = None, dof: int | None = None, flip: bool = True) -> Comparison:
+                 spp: int | None = None, dof: int | None = None, flip: bool = True,
+                 scene=None) -> Comparison:
     """Compare one pass. ``impl`` has ``color`` and ``gbuffer`` (contract E); ``golden`` has
-    ``gbuffer``, ``book``, ``pbr``, ``pbr_variance`` (contract F)."""
+    ``gbuffer``, ``book``, ``pbr``, ``pbr_variance`` (contract F). With the loaded ``scene``
+    edge and texel ties are told as well as surface ties (:mod:`.ties`)."""
     p = policy.params
     if pass_name == "gbuffer":
-        gm, gmaps = gbuffer_metrics(impl.gbuffer, golden.gbuffer, p)
+        ties = pass_ties("gbuffer", impl, golden, scene, gbuffer_params=p)
+        gm, gmaps = gbuffer_metrics(impl.gbuffer, golden.gbuffer, p, ties)
         test_img, ref_img = normal_display(impl.gbuffer), normal_display(golden.gbuffer)
         im, imaps = image_metrics(test_img, ref_img, tolerance=p["albedo_tolerance"], flip=flip)
         metrics, maps = {**im, **gm}, {**imaps, **gmaps}
     elif pass_name == "book":
         test_img, ref_img = impl.color, golden.book
         metrics, maps = image_metrics(test_img, ref_img, tolerance=p["tolerance"], flip=flip)
-        mask = stable_mask(impl.gbuffer, golden.gbuffer, ssaa) if golden.gbuffer is not None \
+        ties = pass_ties("book", impl, golden, scene, ssaa)
+        tie = ties.mask if ties is not None else np.zeros(np.shape(ref_img)[:2], bool)
+        untied = metrics
+        if tie.any():       # tie pixels take the golden's value: out of means, counts and SSIM
+            patched = np.where(tie[..., None], np.asarray(ref_img, np.float64), test_img)
+            untied, _ = image_metrics(patched, ref_img, tolerance=p["tolerance"], flip=False)
+        for key in UNTIED_BOOK_METRICS:
+            metrics[f"{key}_all"], metrics[key] = metrics[key], untied[key]
+        metrics["tie_pixels"] = int(tie.sum())
+        mask = stable_mask(impl.gbuffer, golden.gbuffer, ssaa, ties) if golden.gbuffer is not None \
             else np.ones(np.shape(ref_img)[:2], bool)
         err = np.max(np.abs(np.asarray(test_img, np.float64) - ref_img), axis=-1)[mask]
         metrics["max_abs_error_stable"] = float(np.nan_to_num(err, nan=np.inf).max()) if err.size else 0.0

@@ -19,10 +19,12 @@ MAGMA = tuple(zip(np.linspace(0, 1, 9), (
     (0.5128, 0.1482, 0.5076), (0.7164, 0.2150, 0.4753), (0.9043, 0.3196, 0.3881),
     (0.9867, 0.5356, 0.3822), (0.9969, 0.7696, 0.5349), (0.9871, 0.9914, 0.7495))))
 GRAY = ((0.0, (0.0, 0.0, 0.0)), (1.0, (1.0, 1.0, 1.0)))
-#: G-buffer error classes (compare.gbuffer_metrics): none, id, depth, normal, uv, albedo.
+#: G-buffer error classes (compare.gbuffer_metrics, codes compare.CLASS_*): none, id, depth,
+#: normal, uv, albedo, and tie (a disagreement both renderers' tie rules allow, ties.py).
 GBUFFER_CLASSES = (("agree", (0.12, 0.12, 0.12)), ("object id", (1.0, 0.15, 0.15)),
                    ("depth", (1.0, 0.85, 0.1)), ("normal", (0.9, 0.2, 0.9)),
-                   ("uv", (0.1, 0.85, 0.95)), ("albedo", (0.2, 0.85, 0.25)))
+                   ("uv", (0.1, 0.85, 0.95)), ("albedo", (0.2, 0.85, 0.25)),
+                   ("tie (excused)", (0.55, 0.55, 0.75)))
 
 
 def apply_colormap(t: np.ndarray, stops) -> np.ndarray:

@@ -102,6 +102,15 @@ DEFAULT_PARAMS: dict[str, dict[str, Param]] = {
         "albedo_tolerance": Param(
             2e-3, 0.0, 1.0, "linear RGB",
             "half an 8-bit step; a 2 % albedo change is >= 4e-3 on any albedo above 0.2"),
+        "tie_edge_px": Param(
+            1e-3, 0.0, 0.5, "pixels",
+            "an edge tie (reference/harness/ties.py) needs the pixel centre this close to the "
+            "nearer triangle's edge: twice the 4.5e-4 px by which Mitsuba's float32 pixel-centre "
+            "rays miss the exact centre; 0 turns edge ties off"),
+        "tie_texel": Param(
+            1e-3, 0.0, 0.5, "texels",
+            "a texel tie needs both renderers' texel coordinates this close to one texel edge "
+            "(float32 uv of a 64-texel texture round at 4e-6 texel); 0 turns texel ties off"),
     },
     "book": {
         "tolerance": Param(
@@ -127,32 +136,34 @@ DEFAULT_PARAMS: dict[str, dict[str, Param]] = {
 DEFAULT_GATES: dict[str, tuple[Gate, ...]] = {
     "gbuffer": (
         Gate("id_mismatch_fraction", "max", 1e-3, 0.0, "fraction of pixels",
-             "object ids differ only where a pixel centre ties on a silhouette edge; "
-             "measured worst 8e-5 (ch15_ssaa); a 1 px shift mismatches whole outlines"),
-        Gate("depth_bad_fraction", "max", 1e-3, 0.0, "fraction of id-agreeing pixels",
+             "pixels whose object ids differ, ties excluded (tie_pixels, ties.py); measured "
+             "worst 8e-5 (ch15_ssaa); a 1 px shift mismatches whole outlines"),
+        Gate("depth_bad_fraction", "max", 1e-3, 0.0, "fraction of id-agreeing untied pixels",
              "pixels whose relative depth error exceeds depth_tolerance; measured worst 3.7e-4 "
              "(ch15_alpha_test, grazing plane); a 1 px shift: 0.8"),
-        Gate("normal_bad_fraction", "max", 1e-3, 0.0, "fraction of id-agreeing pixels",
+        Gate("normal_bad_fraction", "max", 1e-3, 0.0, "fraction of id-agreeing untied pixels",
              "pixels whose shading-normal angle error exceeds normal_tolerance_deg (flat-shading "
              "ties on shared edges); measured worst 0"),
-        Gate("uv_bad_fraction", "max", 1e-3, 0.0, "fraction of id-agreeing pixels",
+        Gate("uv_bad_fraction", "max", 1e-3, 0.0, "fraction of id-agreeing untied pixels",
              "pixels whose uv error exceeds uv_tolerance (seams and edge ties); measured worst 0"),
-        Gate("albedo_bad_fraction", "max", 1e-3, 0.0, "fraction of id-agreeing pixels",
+        Gate("albedo_bad_fraction", "max", 1e-3, 0.0, "fraction of id-agreeing untied pixels",
              "pixels whose albedo error exceeds albedo_tolerance (nearest-texel ties); "
              "measured worst 0; a 2 % albedo change: 1.0"),
     ),
     "book": (
         Gate("max_abs_error_stable", "max", 2e-3, 0.0, "linear RGB",
-             "max abs error over pixels whose object and triangle ids agree in both G-buffers "
-             "(edge ties excluded; they are gated by over_tolerance_fraction); measured worst "
+             "max abs error over the stable pixels: object and triangle ids agree in both "
+             "G-buffers and no texel tie (edge pixels are gated by over_tolerance_fraction); measured worst "
              "8.5e-4 (ch10_orientations, float32 specular); a 2 % albedo change: 1.9e-2"),
         Gate("mean_abs_error", "max", 2e-4, 0.0, "linear RGB",
-             "mean over all pixels and channels; measured worst 2.1e-5 (ch15_ssaa)"),
+             "mean over all pixels and channels, tie pixels taking the golden's value "
+             "(mean_abs_error_all keeps them); measured worst 2.1e-5 (ch15_ssaa)"),
         Gate("over_tolerance_fraction", "max", 2e-3, 0.0, "fraction of pixels",
-             "pixels with any channel off by more than `tolerance` (edge ties only); measured "
-             "worst 2.2e-4 (ch15_ssaa)"),
+             "pixels with any channel off by more than `tolerance`, ties excluded (edge pixels "
+             "only); measured worst 2.2e-4 (ch15_ssaa)"),
         Gate("ssim", "min", 0.999, 1.0, "SSIM",
-             "mean SSIM, data_range 1; measured worst 0.99997; a 1 px shift: 0.978"),
+             "mean SSIM, data_range 1, tie pixels taking the golden's value (ssim_all keeps "
+             "them); measured worst 0.99997; a 1 px shift: 0.978"),
     ),
     "pbr": (
         Gate("z_pass_fraction", "min", 0.99, 1.0, "fraction of pixels",

@@ -306,7 +306,7 @@ class Harness:
             t = time.perf_counter()
             spp, dof = pbr_sampling(golden.meta)
             comp = compare_pass(pass_name, policy, impl, golden, ssaa=scene.image.ssaa,
-                                spp=spp, dof=dof)
+                                spp=spp, dof=dof, scene=scene)
             record["timings"]["compare"] = time.perf_counter() - t
             self.timings["comparisons"] += record["timings"]["compare"]
             record.update(metrics=comp.metrics, gates=comp.gates, status=comp.status)

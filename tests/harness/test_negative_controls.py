@@ -6,6 +6,10 @@ unperturbed render must pass, so each rejection is due to the perturbation alone
 Which passes can see what: the G-buffer holds geometry, uv and albedo but no lighting, so a
 missing light is only visible to ``book`` and ``pbr``; a flipped v is visible wherever uvs are
 stored (``gbuffer``) and, on textured objects, in the colour passes.
+
+The comparisons run with the scene, as the harness does, so every tie rule
+(reference/harness/ties.py) is active: the tie fixtures (ch15_tie_*) are perturbed too, and a
+depth-order error at a small gap must still be an error, not a tie.
 """
 import dataclasses
 import math
@@ -77,9 +81,27 @@ def flipped_v(scene):
     return dataclasses.replace(scene, objects=tuple(obj(o) for o in scene.objects))
 
 
+#: How far depth_order_swapped moves the first object back: 0.02 at depth ~4 is 5e-3
+#: relative, 50 times the G-buffer's depth tolerance, yet a small offset.
+DEPTH_SWAP = 0.02
+
+
+def depth_order_swapped(scene):
+    """The first object moved DEPTH_SWAP back along the camera's view direction: in
+    ch15_tie_depth_order red then lies 0.01 behind blue (the overlap shows the wrong quad); in
+    ch15_depth_interpenetration the intersection line moves (a band of wrong-object pixels
+    whose depths differ by 0 to 0.02)."""
+    cam = scene.camera
+    forward = cam.target - cam.position
+    forward = forward / np.linalg.norm(forward)
+    first = scene.objects[0]
+    return dataclasses.replace(scene, objects=(
+        dataclasses.replace(first, position=first.position + DEPTH_SWAP * forward),) + scene.objects[1:])
+
+
 CONTROLS = {"camera shift 1 px": camera_shift_1px, "albedo +2 %": albedo_2_percent,
             "missing light": missing_light, "mirrored handedness": mirrored_handedness,
-            "flipped v": flipped_v}
+            "flipped v": flipped_v, "depth order swapped": depth_order_swapped}
 
 # fixture -> control -> the passes that must reject it
 CASES = {
@@ -93,6 +115,15 @@ CASES = {
     "ch15_pbr_sphere_directional": {
         "camera shift 1 px": ("gbuffer", "book", "pbr"), "albedo +2 %": ("gbuffer", "book", "pbr"),
         "missing light": ("book", "pbr"), "mirrored handedness": ("gbuffer", "book", "pbr")},
+    "ch15_tie_depth_order": {"depth order swapped": ("gbuffer", "book")},
+    "ch15_depth_interpenetration": {"depth order swapped": ("gbuffer", "book")},
+    "ch15_tie_room_corner": {
+        "camera shift 1 px": ("gbuffer", "book"), "albedo +2 %": ("gbuffer", "book"),
+        "missing light": ("book",), "mirrored handedness": ("gbuffer", "book")},
+    "ch15_tie_floor_edge": {"camera shift 1 px": ("gbuffer",), "albedo +2 %": ("gbuffer", "book")},
+    "ch15_tie_texel_edge": {
+        "camera shift 1 px": ("gbuffer", "book"), "flipped v": ("gbuffer", "book"),
+        "albedo +2 %": ("gbuffer", "book")},
 }
 
 
@@ -114,7 +145,8 @@ def loaded(request):
 def verdicts(scene, golden, impl, passes):
     spp, dof = pbr_sampling(golden.meta)
     return {p: compare_pass(p, options.resolve(scene.compare, p), impl, golden,
-                            ssaa=scene.image.ssaa, spp=spp, dof=dof, flip=False) for p in passes}
+                            ssaa=scene.image.ssaa, spp=spp, dof=dof, flip=False, scene=scene)
+            for p in passes}
 
 
 @pytest.mark.parametrize("name", sorted(CASES))

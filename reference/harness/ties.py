@@ -1,0 +1,168 @@
+"""Ties: pixels where impl and Mitsuba may both be right although their G-buffers disagree.
+
+Both renderers sample one point per pixel, the pixel centre. When that point lies exactly on
+the boundary between two surfaces, which one a renderer reports is decided by its tie rule
+(impl: the top-left fill rule, 15.10; Mitsuba: Embree's watertight test on float32 rays) and by
+float rounding, so the two may legitimately disagree there. A *tie* is a pixel whose
+G-buffers disagree only in a way that such a boundary explains; every other disagreement is
+an error. The definitions (all at the pixel centre, each needing an actual disagreement):
+
+``surface``  object or triangle ids differ, both renderers hit something at depths that agree
+             within ``depth_tolerance`` (relative), and the pixel centre lies within
+             ``tie_edge_px`` pixels of the boundary of a reported triangle: the ray meets two
+             surfaces where they meet, e.g. two walls in a corner, two triangles sharing an edge.
+``edge``     object or triangle ids differ, the depths do not agree (one side may be the
+             background, infinitely far), and the pixel centre lies within ``tie_edge_px``
+             pixels of the boundary of the *nearer* reported triangle: on that edge the ray may
+             hit the triangle or pass it and meet what lies behind (a floor's edge against the
+             background or a farther wall).
+``texel``    the same object, a nearest-filtered texture, albedos that differ by more than
+             ``albedo_tolerance``, and both renderers' texel coordinates (u W or v H) within
+             ``tie_texel`` texels of one texel edge: floor() may land on either texel.
+             Needs the scene's textures (``scene``).
+
+Equal depths alone do not make a tie: a mirrored or re-tessellated mesh reports other
+triangles at the same depths everywhere, and its shading may be wrong. Nor is a tie, however
+small: a depth-order error (the centre is inside the nearer triangle, not on its edge), a
+shifted silhouette (likewise), a wrong texel lookup (the uvs are not at a texel edge). The
+tolerances are set by float32 precision (reference/harness/options.py), so a tie is a
+measure-zero event of real geometry and stays a handful of pixels per scene. Telling one needs
+the scene (its camera, triangles and textures): without it nothing is a tie. Ties are not
+detected at sub-samples other than the pixel centre, nor on near-plane clip edges.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from reference.frames import camera_frame, object_placement
+
+TIE_KINDS = ("surface", "edge", "texel")
+
+
+@dataclass(frozen=True)
+class Ties:
+    """Boolean (H, W) masks of the three tie kinds (a pixel may be in several)."""
+    surface: np.ndarray
+    edge: np.ndarray
+    texel: np.ndarray
+
+    @property
+    def mask(self) -> np.ndarray:
+        return self.surface | self.edge | self.texel
+
+    def counts(self) -> dict[str, int]:
+        """``tie_pixels`` and ``tie_<kind>_pixels`` for the metrics."""
+        out = {"tie_pixels": int(self.mask.sum())}
+        out.update({f"tie_{k}_pixels": int(getattr(self, k).sum()) for k in TIE_KINDS})
+        return out
+
+    @classmethod
+    def none(cls, shape) -> "Ties":
+        z = np.zeros(shape, bool)
+        return cls(z, z.copy(), z.copy())
+
+
+def find_ties(test_gb: dict, ref_gb: dict, params: dict, scene=None) -> Ties:
+    """The ties between two G-buffers (contract E keys) under the G-buffer ``params``
+    (``depth_tolerance``, ``albedo_tolerance``, ``tie_edge_px``, ``tie_texel``) for the
+    loaded ``scene`` whose impl render is ``test_gb``; ``scene=None`` finds none."""
+    obj_t = np.asarray(test_gb["object_id"])
+    if scene is None:
+        return Ties.none(obj_t.shape)
+    obj_r = np.asarray(ref_gb["object_id"])
+    tri_t, tri_r = np.asarray(test_gb["triangle_id"]), np.asarray(ref_gb["triangle_id"])
+    z_t = np.where(obj_t > 0, np.asarray(test_gb["depth"], np.float64), np.inf)
+    z_r = np.where(obj_r > 0, np.asarray(ref_gb["depth"], np.float64), np.inf)
+    ids_differ = (obj_t != obj_r) | (tri_t != tri_r)
+    tol = params["depth_tolerance"]
+    with np.errstate(invalid="ignore"):
+        same_depth = np.isfinite(z_t) & np.isfinite(z_r) & (np.abs(z_t - z_r) <= tol * np.abs(z_r))
+        # a side's triangle may decide the tie when it is not behind the other side's surface
+        front_t = z_t <= np.where(np.isfinite(z_r), z_r * (1 + tol), np.inf)
+        front_r = z_r <= np.where(np.isfinite(z_t), z_t * (1 + tol), np.inf)
+    on_edge = np.zeros_like(ids_differ)
+    for obj, tri, front in ((obj_t, tri_t, front_t), (obj_r, tri_r, front_r)):
+        on_edge |= _on_triangle_boundary(ids_differ & front & ~on_edge, obj, tri, params, scene)
+    return Ties(on_edge & same_depth, on_edge & ~same_depth, _texel_ties(test_gb, ref_gb, params, scene))
+
+
+def edge_distances_px(scene, pixels: np.ndarray, objects: np.ndarray,
+                      triangles: np.ndarray) -> np.ndarray:
+    """Signed distances in pixels (positive inside) from the pixel centres ``pixels`` (N, 2)
+    = (row, column) to the three edges of triangle ``triangles[k]`` of object ``objects[k]``
+    (0-based fixture order), shape (N, 3).
+
+    Edge a->b bounds the cone of rays from the eye through the triangle by the plane through
+    the eye, a and b (normal n = (a - eye) x (b - eye), oriented toward the third vertex). Along
+    the image, n . d(x, y) is linear in the pixel coordinates, d = forward + right x_ndc/zoom_x +
+    up y_ndc/zoom_y (eq. 15.2; x_ndc = 2x/W - 1, y_ndc = 1 - 2y/H), so n . d / |grad| is the
+    distance to the projected edge in pixels; exact also for triangles reaching behind the eye."""
+    cam = camera_frame(scene.camera)
+    w, h = scene.image.width, scene.image.height
+    zx, zy = cam.zooms(w, h)
+    x = pixels[:, 1] + 0.5
+    y = pixels[:, 0] + 0.5
+    d = (cam.forward + np.outer((2 * x / w - 1) / zx, cam.right)
+         + np.outer((1 - 2 * y / h) / zy, cam.up))
+    verts = np.empty((len(pixels), 3, 3))
+    for k in np.unique(objects):
+        sel = objects == k
+        obj = scene.objects[k]
+        tri = np.asarray(obj.indices)[triangles[sel]]
+        verts[sel] = object_placement(obj).points(np.asarray(obj.positions)[tri]) - cam.eye
+    out = np.empty((len(pixels), 3))
+    for e in range(3):
+        a, b, c = verts[:, e], verts[:, (e + 1) % 3], verts[:, (e + 2) % 3]
+        n = np.cross(a, b)
+        n *= np.where(np.sum(n * c, axis=1) < 0, -1.0, 1.0)[:, None]
+        grad = np.hypot(2 * (n @ cam.right) / (w * zx), 2 * (n @ cam.up) / (h * zy))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out[:, e] = np.where(grad > 0, np.sum(n * d, axis=1) / grad, np.inf)
+    return out
+
+
+def _on_triangle_boundary(candidates, obj, tri, params, scene) -> np.ndarray:
+    """Candidate pixels whose centre lies within tie_edge_px of the boundary of triangle
+    ``tri`` of object ``obj`` (1-based id), the triangle that side reports there."""
+    out = np.zeros_like(candidates)
+    eps = params["tie_edge_px"]
+    rows, cols = np.nonzero(candidates & (obj > 0) & (obj <= len(scene.objects)) & (tri >= 0))
+    if eps <= 0 or rows.size == 0:
+        return out
+    objects, triangles = obj[rows, cols] - 1, tri[rows, cols]
+    valid = np.array([triangles[k] < len(scene.objects[o].indices) for k, o in enumerate(objects)])
+    rows, cols, objects, triangles = rows[valid], cols[valid], objects[valid], triangles[valid]
+    if rows.size == 0:
+        return out
+    dist = edge_distances_px(scene, np.stack([rows, cols], 1), objects, triangles)
+    nearest = dist.min(axis=1)       # near 0 on the boundary, > 0 inside, < 0 outside
+    hit = (nearest >= -eps) & (nearest <= eps)
+    out[rows[hit], cols[hit]] = True
+    return out
+
+
+def _texel_ties(test_gb, ref_gb, params, scene) -> np.ndarray:
+    obj_t, obj_r = np.asarray(test_gb["object_id"]), np.asarray(ref_gb["object_id"])
+    albedo_diff = np.max(np.abs(np.asarray(test_gb["albedo"], np.float64)
+                                - np.asarray(ref_gb["albedo"], np.float64)), axis=-1)
+    out = np.zeros(obj_r.shape, bool)
+    eps = params["tie_texel"]
+    if eps <= 0:
+        return out
+    for k, obj in enumerate(scene.objects):
+        tex = obj.material.texture
+        if tex is None or tex.filter != "nearest":
+            continue
+        sel = (obj_t == k + 1) & (obj_r == k + 1) & (albedo_diff > params["albedo_tolerance"])
+        if not sel.any():
+            continue
+        th, tw = np.asarray(tex.texels).shape[:2]
+        res = np.array([tw, th], np.float64)
+        x_t = np.asarray(test_gb["uv"], np.float64)[sel] * res
+        x_r = np.asarray(ref_gb["uv"], np.float64)[sel] * res
+        edge = np.round(x_r)
+        near = (np.abs(x_r - edge) <= eps) & (np.abs(x_t - edge) <= eps)
+        out[sel] = near.any(axis=1)
+    return out
