@@ -9,13 +9,14 @@ an error. The definitions (all at the pixel centre, each needing an actual disag
 
 ``surface``  object or triangle ids differ, both renderers hit something at depths that agree
              within ``depth_tolerance`` (relative), and the pixel centre lies within
-             ``tie_edge_px`` pixels of the boundary of a reported triangle: the ray meets two
-             surfaces where they meet, e.g. two walls in a corner, two triangles sharing an edge.
-``edge``     object or triangle ids differ, the depths do not agree (one side may be the
-             background, infinitely far), and the pixel centre lies within ``tie_edge_px``
-             pixels of the boundary of the *nearer* reported triangle: on that edge the ray may
-             hit the triangle or pass it and meet what lies behind (a floor's edge against the
-             background or a farther wall).
+             ``tie_edge_px`` pixels of the boundary of *both* reported triangles: the ray meets
+             two surfaces where they meet, e.g. two walls in a corner, two triangles sharing
+             an edge.
+``edge``     object or triangle ids differ, the depths do not agree, the pixel centre lies
+             within ``tie_edge_px`` of the boundary of the *nearer* reported triangle, and the
+             farther side is the background or a triangle that covers the centre (to within
+             ``tie_edge_px``): on that edge the ray may hit the nearer triangle or pass it and
+             meet what lies behind (a floor's edge against the background or a farther wall).
 ``texel``    the same object, a nearest-filtered texture, albedos that differ by more than
              ``albedo_tolerance``, and both renderers' texel coordinates (u W or v H) within
              ``tie_texel`` texels of one texel edge: floor() may land on either texel.
@@ -79,13 +80,16 @@ def find_ties(test_gb: dict, ref_gb: dict, params: dict, scene=None) -> Ties:
     tol = params["depth_tolerance"]
     with np.errstate(invalid="ignore"):
         same_depth = np.isfinite(z_t) & np.isfinite(z_r) & (np.abs(z_t - z_r) <= tol * np.abs(z_r))
-        # a side's triangle may decide the tie when it is not behind the other side's surface
-        front_t = z_t <= np.where(np.isfinite(z_r), z_r * (1 + tol), np.inf)
-        front_r = z_r <= np.where(np.isfinite(z_t), z_t * (1 + tol), np.inf)
-    on_edge = np.zeros_like(ids_differ)
-    for obj, tri, front in ((obj_t, tri_t, front_t), (obj_r, tri_r, front_r)):
-        on_edge |= _on_triangle_boundary(ids_differ & front & ~on_edge, obj, tri, params, scene)
-    return Ties(on_edge & same_depth, on_edge & ~same_depth, _texel_ties(test_gb, ref_gb, params, scene))
+    eps = params["tie_edge_px"]
+    d_t = _boundary_distance(ids_differ, obj_t, tri_t, scene)     # NaN: no triangle there
+    d_r = _boundary_distance(ids_differ, obj_r, tri_r, scene)
+    with np.errstate(invalid="ignore"):
+        on_t, on_r = np.abs(d_t) <= eps, np.abs(d_r) <= eps
+        covers_t, covers_r = ~(d_t < -eps), ~(d_r < -eps)         # inside, on the edge or no triangle
+    told = ids_differ if eps > 0 else np.zeros_like(ids_differ)
+    surface = told & same_depth & on_t & on_r
+    edge = told & ~same_depth & (((z_t < z_r) & on_t & covers_r) | ((z_r < z_t) & on_r & covers_t))
+    return Ties(surface, edge, _texel_ties(test_gb, ref_gb, params, scene))
 
 
 def edge_distances_px(scene, pixels: np.ndarray, objects: np.ndarray,
@@ -123,23 +127,19 @@ def edge_distances_px(scene, pixels: np.ndarray, objects: np.ndarray,
     return out
 
 
-def _on_triangle_boundary(candidates, obj, tri, params, scene) -> np.ndarray:
-    """Candidate pixels whose centre lies within tie_edge_px of the boundary of triangle
-    ``tri`` of object ``obj`` (1-based id), the triangle that side reports there."""
-    out = np.zeros_like(candidates)
-    eps = params["tie_edge_px"]
+def _boundary_distance(candidates, obj, tri, scene) -> np.ndarray:
+    """Per candidate pixel, the smallest signed distance in pixels from its centre to an edge
+    of the triangle ``tri`` of object ``obj`` (1-based id) that this side reports there: about
+    0 on the boundary, > 0 inside, < 0 outside; NaN where there is no such triangle."""
+    out = np.full(candidates.shape, np.nan)
     rows, cols = np.nonzero(candidates & (obj > 0) & (obj <= len(scene.objects)) & (tri >= 0))
-    if eps <= 0 or rows.size == 0:
+    if rows.size == 0:
         return out
     objects, triangles = obj[rows, cols] - 1, tri[rows, cols]
     valid = np.array([triangles[k] < len(scene.objects[o].indices) for k, o in enumerate(objects)])
     rows, cols, objects, triangles = rows[valid], cols[valid], objects[valid], triangles[valid]
-    if rows.size == 0:
-        return out
-    dist = edge_distances_px(scene, np.stack([rows, cols], 1), objects, triangles)
-    nearest = dist.min(axis=1)       # near 0 on the boundary, > 0 inside, < 0 outside
-    hit = (nearest >= -eps) & (nearest <= eps)
-    out[rows[hit], cols[hit]] = True
+    if rows.size:
+        out[rows, cols] = edge_distances_px(scene, np.stack([rows, cols], 1), objects, triangles).min(axis=1)
     return out
 
 
