@@ -65,12 +65,23 @@ class Ties:
         return cls(z, z.copy(), z.copy())
 
 
+def has_geometry(scene) -> bool:
+    """Whether ``scene`` carries what telling ties reads (an ``impl.scene.Scene`` does; the
+    stand-in scenes of a custom ``harness_scene_loader`` may not, and then nothing is a tie)."""
+    try:
+        return (scene is not None and scene.camera.fov_x > 0 and scene.image.width > 0
+                and all(hasattr(o, a) for o in scene.objects for a in ("positions", "indices", "material")))
+    except AttributeError:
+        return False
+
+
 def find_ties(test_gb: dict, ref_gb: dict, params: dict, scene=None) -> Ties:
     """The ties between two G-buffers (contract E keys) under the G-buffer ``params``
     (``depth_tolerance``, ``albedo_tolerance``, ``tie_edge_px``, ``tie_texel``) for the
-    loaded ``scene`` whose impl render is ``test_gb``; ``scene=None`` finds none."""
+    loaded ``scene`` whose impl render is ``test_gb``; without a scene's geometry
+    (:func:`has_geometry`) it finds none."""
     obj_t = np.asarray(test_gb["object_id"])
-    if scene is None:
+    if not has_geometry(scene):
         return Ties.none(obj_t.shape)
     obj_r = np.asarray(ref_gb["object_id"])
     tri_t, tri_r = np.asarray(test_gb["triangle_id"]), np.asarray(ref_gb["triangle_id"])

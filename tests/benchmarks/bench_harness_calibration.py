@@ -31,7 +31,7 @@ from test_negative_controls import CASES, CONTROLS  # noqa: E402
 def compare_all(scene, golden, impl, passes):
     spp, dof = pbr_sampling(golden.meta)
     return {p: compare_pass(p, options.resolve(scene.compare, p), impl, golden, ssaa=scene.image.ssaa,
-                            spp=spp, dof=dof, flip=False) for p in passes}
+                            spp=spp, dof=dof, flip=False, scene=scene) for p in passes}
 
 
 def main():
