@@ -129,7 +129,7 @@ def shade_object(scene, mesh, obj, p, sh_n, prim, m_diff) -> np.ndarray:
     """Colour of hits on one object at points p (M, 3) per its shading mode (15.4.10)."""
     mat = obj.material
     gls = float(mat.shininess)
-    if obj.shading == "flat":
+    if obj.shading == "flat":    # lighting once per triangle (15.4.10); fog per hit, as 15.10
         tri = mesh.positions[mesh.indices[prim]]                # (M, 3, 3)
         v_diff, v_spec = vertex_terms(scene, tri.mean(axis=1), mesh.face_normals[prim], gls)
         return combine(scene, v_diff, v_spec, m_diff, mat.specular, fog_factor(scene, p))

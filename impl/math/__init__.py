@@ -2,12 +2,12 @@
 
 Modules (one concept each): ``vector`` (ch 5), ``matrix`` (ch 7, 9), ``transform`` (ch 8),
 ``classify`` (8.8), ``matrix4`` (9.4 homogeneous), ``euler`` (10.3, 10.6), ``quaternion``
-(10.4, 10.6), ``mathutil`` (11.1). Classes on plain floats (about a microsecond per
+(10.4, 10.6), ``mathutil`` (11.1), ``trig`` (Appendix A). Classes on plain floats (about a microsecond per
 operation): ``Vector3`` (6.1), ``EulerAngles`` (11.2), ``Quaternion`` (11.3),
 ``RotationMatrix`` (11.4), ``Matrix4x3`` (11.5). Conventions: see the ``impl`` docstring.
 """
 
-from . import classify, euler, mathutil, matrix, matrix4, quaternion, transform, vector
+from . import classify, euler, mathutil, matrix, matrix4, quaternion, transform, trig, vector
 from .euler_angles import EulerAngles
 from .matrix4x3 import Matrix4x3
 from .quaternion_class import Quaternion
@@ -15,6 +15,6 @@ from .rotation_matrix import RotationMatrix
 from .vector3 import Vector3
 
 __all__ = [
-    "classify", "euler", "mathutil", "matrix", "matrix4", "quaternion", "transform", "vector",
+    "classify", "euler", "mathutil", "matrix", "matrix4", "quaternion", "transform", "trig", "vector",
     "EulerAngles", "Matrix4x3", "Quaternion", "RotationMatrix", "Vector3",
 ]

@@ -154,6 +154,10 @@ def canonize(heading, pitch=None, bank=None, gimbal_tolerance=None):
     correct sign, (h, +90, b) = (h - b, +90, 0) and (h, -90, b) = (h + b, -90, 0) (the book adds
     the bank in both cases). The book's class uses tolerance 1e-4; the default here is
     ``default_gimbal_tolerance`` so the orientation is kept to working precision.
+    Deliberate departure: heading and bank are wrapped into (-pi, pi], the range of the atan2 in
+    every matrix/quaternion -> Euler conversion, so that canonize(e) equals the angles converted
+    back from e's matrix; Listing 11.3 wraps with wrapPi into [-pi, pi) (heading pi -> -pi), a range
+    its own conversions do not return. ``mathutil.wrap_pi`` keeps the book's [-pi, pi).
     """
     h, p, b = _hpb(heading, pitch, bank)
     dtype = np.result_type(h, p, b)

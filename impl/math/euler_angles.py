@@ -94,7 +94,9 @@ class EulerAngles:
     def canonize(self, gimbal_tolerance=BOOK_CANONIZE_TOLERANCE):
         """Make canonical in place (Listing 11.3, fixed): pitch folded into [-pi/2, pi/2]; within
         ``gimbal_tolerance`` of +-90 deg the bank goes into the heading, heading -= bank at +90
-        and heading += bank at -90 (the book always adds). Returns self."""
+        and heading += bank at -90 (the book always adds). Heading and bank come back in
+        (-pi, pi] like every conversion's, not in wrapPi's [-pi, pi) (a deliberate departure, see
+        ``impl.math.euler.canonize``). Returns self."""
         p = _wrap(self.pitch)
         h, b = self.heading, self.bank
         if p < -_HALF_PI:

@@ -11,7 +11,7 @@ from ._arrays import as_float, check_trailing
 __all__ = [
     "translation", "from_linear", "linear_part", "translation_part", "to_homogeneous",
     "from_homogeneous", "transform_points", "transform_directions", "about_point",
-    "perspective_projection", "project_points", "affine_inverse",
+    "perspective_projection", "project_points", "project_points_pinhole", "affine_inverse",
 ]
 
 
@@ -107,6 +107,20 @@ def perspective_projection(d, axis=2):
 def project_points(p, d, axis=2):
     """Perspective-project points p (..., 3) onto the plane (axis coordinate) = d (Eq 9.12)."""
     return transform_points(p, perspective_projection(d, axis))
+
+
+def project_points_pinhole(p, d):
+    """Eq 9.11, the pinhole camera (9.4.4): project points p (..., 3) through the origin onto the
+    plane z = -d behind it, p' = [-dx/z, -dy/z, -d] -- the inverted image. d > 0 is the distance
+    from the pinhole to the image plane; points with z = 0 have no image (inf/nan, as 9.4.1)."""
+    p = check_trailing(as_float(p), (3,), "p")
+    d = as_float(d)
+    if np.any(d <= 0):
+        raise ValueError(f"project_points_pinhole: d is the distance to the image plane z = -d and "
+                         f"must be > 0, got {d}")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        k = -d / p[..., 2]
+    return np.stack([k * p[..., 0], k * p[..., 1], np.broadcast_to(-d, k.shape)], -1)
 
 
 def affine_inverse(m):

@@ -148,7 +148,9 @@ def pow(q, t):
 
 
 def from_axis_angle(axis, theta):
-    """q = [cos(theta/2), sin(theta/2) n] (Eq 10.4) for a unit axis n (ValueError if not unit)."""
+    """q = [cos(theta/2), sin(theta/2) n] (Eq 10.4) for a unit axis n: ValueError unless
+    | |n| - 1 | <= 1e-3, stricter than Listing 11.4's 0.01 (kept by ``Quaternion``) for the reason
+    given in ``impl.math.transform``'s docstring (a deliberate departure)."""
     axis, theta = as_float(axis, theta)
     check_trailing(axis, (3,), "axis")
     n = np.sqrt(np.einsum("...i,...i->...", axis, axis))

@@ -1,7 +1,11 @@
 """Linear transforms of chapter 8 as batched row-vector matrices (``v' = v @ M``).
 
 Angles are radians; positive rotation follows the left-hand rule (8.2.2). Direction arguments
-``n`` must be unit vectors (ValueError otherwise). 2D variants are chosen by a 2-component ``n``.
+``n`` must be unit vectors, | |n| - 1 | <= 1e-3 (ValueError otherwise). 2D variants are chosen by
+a 2-component ``n``. Deliberate departure: the book's listings assert 0.01 (on |n| or n.n, kept by
+the classes ``Quaternion`` and ``Matrix4x3``); the batched functions use eq. 8.5-8.9 without
+renormalising, so an axis 1 % long would put a 2 % scale into a "rotation" -- 1e-3 bounds that
+by 2e-3, and float32 input (relative error ~1e-7) still passes.
 """
 
 from functools import reduce

@@ -1,7 +1,9 @@
 """The ``Vector3`` class of Listing 6.1, on plain Python floats (about a microsecond per op).
 
 Book behaviour kept: exact ``==``; ``v * w`` is the dot product; ``normalize()`` leaves the zero
-vector unchanged; no scalar constructor, no cross-product operator (``cross_product``).
+vector unchanged; the constructors are the listing's (none, a copy, or x, y, z: ``Vector3(5)`` or
+``Vector3(1, 2)`` raise TypeError, there is no scalar constructor); no cross-product operator
+(``cross_product``).
 Decisions for Python: ``Vector3()`` is the zero vector (the C++ leaves it uninitialized);
 ``v / 0`` raises ZeroDivisionError (the C++ multiplies by 1/0 unchecked, giving inf/NaN).
 """
@@ -13,13 +15,28 @@ import numpy as np
 __all__ = ["Vector3", "vector_mag", "cross_product", "distance", "K_ZERO_VECTOR"]
 
 
+_NONE = object()      # marks an argument not given
+
+
 class Vector3:
     """A 3D vector (or point) with public x, y, z (6.2)."""
 
     __slots__ = ("x", "y", "z")
     __hash__ = None  # mutable, like the C++ value type
 
-    def __init__(self, x=0.0, y=0.0, z=0.0):
+    def __init__(self, x=_NONE, y=_NONE, z=_NONE):
+        """Vector3() (zero), Vector3(v) (a copy of a Vector3) or Vector3(x, y, z) (Listing 6.1)."""
+        if z is _NONE:
+            if y is _NONE and x is _NONE:
+                self.x = self.y = self.z = 0.0
+                return
+            if y is _NONE and type(x) is Vector3:
+                self.x, self.y, self.z = x.x, x.y, x.z
+                return
+            given = [a for a in (x, y) if a is not _NONE]
+            raise TypeError(f"Vector3{tuple(given)!r}: expected no arguments, a Vector3 to copy, or "
+                            "all three of x, y, z (Listing 6.1 has no scalar constructor); use "
+                            "Vector3(k, k, k) to fill, or Vector3.from_array(a)")
         self.x = float(x)
         self.y = float(y)
         self.z = float(z)

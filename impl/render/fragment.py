@@ -5,6 +5,10 @@ Gouraud = interpolated v_diff / v_spec, eq. 15.16-15.18; Phong = the full model 
 the renormalised interpolated normal; m_diff times the texture or the barycentric pattern of
 fig. 12.20), apply fog (per vertex and interpolated for Gouraud, per
 fragment otherwise), clamp, and write or alpha-blend (``c = a src + (1 - a) dst``).
+Fog on flat-shaded triangles is per fragment, not per polygon: 15.4.10 defines flat shading by
+its single lighting evaluation, and 15.10's per-pixel step is "lighting, then fog"; one fog value
+per triangle would turn a large floor triangle into one flat fog colour, undoing fog's distance
+cue (15.4.9). A choice on an open reading, shared with ``reference``.
 Optionally also writes the G-buffer attributes of each fragment.
 """
 from __future__ import annotations

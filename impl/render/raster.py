@@ -3,6 +3,10 @@ triangles that cross a clip plane (15.9.2), projection (eq. 15.6), screen-space 
 coverage by edge functions at sample centres with a top-left fill rule, perspective-correct
 barycentrics (1/w interpolated linearly, 15.6), a depth buffer on camera z (= clip w; the
 non-linear z/w of eq. 15.4/15.5 lacks precision), scissor and the alpha test.
+Deliberate departure: 15.5 stores z/w cleared to 1.0; this buffer stores camera z cleared to
++inf. z/w increases strictly with z inside the frustum, so the same surface wins; camera z is
+linear (z/w gives the far half of the depth range under 2 % of its interval at n = 1, f = 101)
+and +inf keeps "no surface" apart from a surface on the far plane.
 
 Samples: the buffers are the NxN supersampled grid (W*N, H*N); sample (i, j) sits at pixel
 coordinates ((i + 0.5)/N, (j + 0.5)/N), which for N = 1 are the pixel centres.

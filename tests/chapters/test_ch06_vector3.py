@@ -23,6 +23,18 @@ def test_default_constructor_is_zero_and_copy():
         Vector3.from_array([1, 2])
 
 
+def test_constructors_are_listing_6_1s_and_no_scalar_one():
+    a = Vector3(1, 2, 3)
+    c = Vector3(a)                                  # the copy constructor
+    c.x = 7
+    assert a == Vector3(1, 2, 3) and c == Vector3(7, 2, 3)
+    for args in ((5,), (1, 2), (5.0,)):
+        with pytest.raises(TypeError, match="no scalar constructor"):
+            Vector3(*args)
+    with pytest.raises(TypeError, match="no scalar constructor"):
+        Vector3(y=1.0)
+
+
 def test_equality_is_exact():
     assert Vector3(0.1 + 0.2, 0, 0) != Vector3(0.3, 0, 0)
     assert not (Vector3(1, 2, 3) != Vector3(1, 2, 3))

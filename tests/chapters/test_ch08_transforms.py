@@ -113,6 +113,23 @@ def test_unit_direction_required():
         T.rotate_axis([0, 0, 2.0], 1.0)
 
 
+def test_unit_length_thresholds_batched_1e_3_classes_the_books_0_01():
+    """Deliberate departure: the batched functions accept | |n| - 1 | <= 1e-3; the classes keep the
+    listings' 0.01 (Listing 11.4 on |n|, Listing 11.9 on n.n)."""
+    from impl.math import Matrix4x3, Quaternion, Vector3, quaternion as Q
+    close, off = np.array([0.0, 0.0, 1.0009]), np.array([0.0, 0.0, 1.004])
+    T.rotate_axis(close, 1.0), T.scale_along(close, 2.0), Q.from_axis_angle(close, 1.0)
+    for f in (lambda: T.rotate_axis(off, 1.0), lambda: T.reflect(off), lambda: Q.from_axis_angle(off, 1.0)):
+        with pytest.raises(ValueError, match="1e-3|0.001"):
+            f()
+    Quaternion().set_to_rotate_about_axis(Vector3(*off), 1.0)          # within the book's 0.01
+    Matrix4x3().setup_rotate(Vector3(*off), 1.0)                        # n.n - 1 = 0.008 < 0.01
+    with pytest.raises(ValueError, match="0.01"):
+        Quaternion().set_to_rotate_about_axis(Vector3(0, 0, 1.011), 1.0)
+    with pytest.raises(ValueError, match="0.01"):
+        Matrix4x3().setup_rotate(Vector3(0, 0, 1.006), 1.0)            # n.n - 1 = 0.012
+
+
 def test_projections():
     assert np.array_equal(T.project_x(), [[1, 0], [0, 0]])
     assert np.array_equal(T.project_y(), [[0, 0], [0, 1]])

@@ -228,6 +228,22 @@ def test_perspective_projection_9_4():
         H.perspective_projection(0.0)
 
 
+def test_pinhole_projection_onto_z_equals_minus_d_eq_9_11():
+    """9.4.4: the image plane behind the pinhole, z = -d: p' = [-dx/z, -dy/z, -d], the image of
+    eq. 9.12 turned upside down and mirrored; the same as the eq. 9.13 matrix built for the plane
+    distance -d. Tolerance 1e-12 (float64 division)."""
+    d, p = 2.0, np.array([[3.0, -1.0, 8.0], [-4.0, 6.0, 5.0]])
+    out = H.project_points_pinhole(p, d)
+    np.testing.assert_allclose(out, [[-0.75, 0.25, -2.0], [1.6, -2.4, -2.0]], atol=1e-12)
+    front = H.project_points(p, d)                                  # eq. 9.12, plane z = +d
+    np.testing.assert_allclose(out[:, :2], -front[:, :2], atol=1e-12)   # inverted image
+    np.testing.assert_allclose(out, H.project_points(p, -d), atol=1e-12)
+    # the pinhole, the point and its image are collinear
+    np.testing.assert_allclose(np.cross(p, out), 0.0, atol=1e-12)
+    with pytest.raises(ValueError, match="> 0"):
+        H.project_points_pinhole(p, -1.0)
+
+
 def test_exercises_9_10_projection_onto_x_equals_5():
     m = H.perspective_projection(5.0, axis=0)
     assert np.allclose(m, [[1, 0, 0, 0.2], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 0]])

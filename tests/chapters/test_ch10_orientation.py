@@ -10,7 +10,10 @@ import math
 import numpy as np
 import pytest
 
+from impl.math import EulerAngles, Quaternion, RotationMatrix
+from impl.math import complex2d as C
 from impl.math import euler as E
+from impl.math import mathutil as MU
 from impl.math import quaternion as Q
 from impl.math import transform as T
 
@@ -69,12 +72,17 @@ def test_gimbal_example_sign_erratum():
     assert not np.allclose(m(D(45), D(90), 0), m(0, D(90), D(45)), atol=1e-3)
 
 
-def test_memory_example_10_2():
-    parts, hz, seconds = 15, 15, 30
-    f32 = np.dtype(np.float32).itemsize
-    mats, eulers = parts * hz * 9 * f32, parts * hz * 3 * f32
+def test_memory_example_10_2_from_the_classes():
+    """10.2: 15 parts at 15 Hz: 8100 bytes/s as matrices, 2700 as Euler angles, 162 KB more over
+    30 s; 10.5: Euler angles use 25 % less than quaternions. Counted from the classes' fields."""
+    from impl.math import storage
+    assert [storage.stored_floats(c) for c in (RotationMatrix, EulerAngles, Quaternion)] == [9, 3, 4]
+    mats, eulers = storage.storage_rate(RotationMatrix, 15, 15), storage.storage_rate(EulerAngles, 15, 15)
     assert (mats, eulers) == (8100, 2700)
-    assert (mats - eulers) * seconds == 162000
+    assert (mats - eulers) * 30 == 162000
+    assert 1 - storage.orientation_bytes(EulerAngles) / storage.orientation_bytes(Quaternion) == 0.25
+    with pytest.raises(TypeError, match="__slots__"):
+        storage.stored_floats(dict)
 
 
 # ---- 10.6.2 matrix -> Euler, canonical form ----------------------------------------------------
@@ -157,13 +165,57 @@ def test_canonize_with_book_tolerance_bounds_the_change():
 
 
 def test_euler_interpolation_shortest_arc():
-    wrap = lambda x: x - 360 * math.floor((x + 180) / 360)
-    assert wrap(170 - (-170)) == -20
-    assert all(-180 <= wrap(x) < 180 for x in (-540, -180, 179.9, 180, 720.5))
+    """10.3.4: the delta is wrapped into [-180, 180) by Listing 11.1's wrapPi, so -170 -> 170
+    goes the 20 degrees through 180, not the 340 through 0; the inputs are canonized first."""
+    assert MU.wrap_pi(D(170) - D(-170)) == pytest.approx(D(-20), abs=1e-15)
+    wrapped = MU.wrap_pi(np.radians([-540, -180, 179.9, 180, 720.5]))
+    assert np.all((wrapped >= -math.pi) & (wrapped < math.pi))
+    np.testing.assert_allclose(wrapped, np.radians([-180, -180, 179.9, -180, 0.5]), atol=1e-12)
+    quarter = E.interpolate([D(-170), 0, 0], [D(170), 0, 0], 0.25)
+    assert quarter[0] == pytest.approx(D(-175), abs=1e-12)       # moving down through -180
     mid = E.interpolate([D(-170), 0, 0], [D(170), 0, 0], 0.5)
     assert abs(abs(mid[0]) - math.pi) < 1e-12        # through 180, not through 0
     q = E.interpolate([D(720), 0, 0], [D(45), 0, 0], 0.5)
     assert q[0] == pytest.approx(D(22.5))            # the inputs are canonized first
+    np.testing.assert_allclose(E.interpolate([0.1, 0.2, 0.3], [-0.4, 0.5, 1.0], 1.0), [-0.4, 0.5, 1.0], atol=1e-15)
+
+
+def test_canonical_heading_and_bank_pi_agree_across_the_api():
+    """Deliberate departure (documented in euler.canonize): returned heading and bank lie in
+    (-pi, pi], atan2's range, in canonize, the matrix and quaternion conversions and the class;
+    Listing 11.3's canonize would give -pi through wrapPi, whose book range [-pi, pi) is kept
+    for mathutil.wrap_pi (used for deltas)."""
+    e = [math.pi, 0.0, -math.pi]
+    expected = [math.pi, 0.0, math.pi]
+    np.testing.assert_array_equal(E.canonize(e), expected)
+    np.testing.assert_allclose(E.from_object_to_inertial_matrix(E.object_to_inertial_matrix(e)), expected, atol=1e-15)
+    np.testing.assert_allclose(E.from_object_to_inertial_quaternion(E.object_to_inertial_quaternion(e)),
+                               expected, atol=1e-15)
+    c = EulerAngles(*e).canonize()
+    assert (c.heading, c.pitch, c.bank) == tuple(expected)
+    assert MU.wrap_pi(math.pi) == -math.pi and MU.wrap_canonical(-math.pi) == math.pi
+
+
+def test_complex_numbers_as_2d_rotations_10_4_2():
+    """Eq. 10.1-10.3 against Python's complex; rotation by cos t + i sin t equals eq. 8.1's
+    matrix. Tolerance 1e-12 (a few float64 ulps of values of order 10)."""
+    rng = np.random.default_rng(7)
+    p, q = rng.normal(0, 3, (200, 2)), rng.normal(0, 3, (200, 2))
+    pc, qc = p[:, 0] + 1j * p[:, 1], q[:, 0] + 1j * q[:, 1]
+    prod = C.product(p, q)
+    np.testing.assert_allclose(prod[:, 0] + 1j * prod[:, 1], pc * qc, atol=1e-12)
+    conj = C.conjugate(p)
+    np.testing.assert_array_equal(conj[:, 0] + 1j * conj[:, 1], np.conj(pc))
+    np.testing.assert_allclose(C.magnitude(p), np.abs(pc), rtol=1e-14)
+    t = rng.uniform(-7, 7, 200)
+    rot = C.rotate(p, t)
+    np.testing.assert_allclose(rot[:, 0] + 1j * rot[:, 1], pc * np.exp(1j * t), atol=1e-12)
+    np.testing.assert_allclose(rot, np.einsum("ni,nij->nj", p, T.rotation_2d(t)), atol=1e-12)
+    np.testing.assert_allclose(C.rotate([1.0, 0.0], math.pi / 2), [0.0, 1.0], atol=1e-15)   # counter-clockwise
+    np.testing.assert_allclose(C.magnitude(rot), C.magnitude(p), rtol=1e-13)              # lengths kept
+    assert complex(*C.product([1.0, 2.0], [3.0, -1.0])) == (1 + 2j) * (3 - 1j)           # 5 + 5i
+    with pytest.raises(ValueError, match="shape"):
+        C.product([1.0, 2.0, 3.0], [1.0, 0.0])
 
 
 # ---- 10.4 quaternion algebra --------------------------------------------------------------------

@@ -98,9 +98,34 @@ def test_world_to_clip_composes_view_and_clip_matrices():
 
 
 def test_minimal_clip_matrix_gives_projection():
-    m = np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 1], [0, 0, 0, 0]], float)
-    c = np.array([2.0, 3.0, 4.0, 1.0]) @ m
-    assert np.allclose(c[:3] / c[3], [0.5, 0.75, 1.0])
+    """15.3.3: the minimal matrix (eq. 9.13 with d = 1) maps [x y z 1] to (x/z, y/z, 1); the clip
+    matrices keep its job (a), w = z, and scale x, y by the zoom (job (b))."""
+    from impl.math import matrix4 as H
+    minimal = H.perspective_projection(1.0)
+    np.testing.assert_array_equal(minimal, [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 1], [0, 0, 0, 0]])
+    p = np.array([2.0, 3.0, 4.0])
+    np.testing.assert_allclose(H.project_points(p, 1.0), [0.5, 0.75, 1.0], atol=1e-15)
+    for style in ("opengl", "directx"):
+        c = np.append(p, 1.0) @ clip_matrix(1.5, 2.0, 1.0, 101.0, style)
+        assert c[3] == p[2]                                              # w = camera z
+        np.testing.assert_allclose(c[:2] / c[3], [1.5 * 0.5, 2.0 * 0.75], atol=1e-15)
+
+
+@pytest.mark.parametrize("style", ["opengl", "directx"])
+def test_camera_z_depth_orders_like_the_books_z_over_w(style):
+    """The depth buffer stores camera z cleared to +inf where 15.5 stores z/w cleared to 1.0 (a
+    documented departure): z/w is strictly increasing in camera z over [n, f], so both buffers
+    keep the same nearest surface. z/w squeezes depth: at n = 1, f = 101 the far half of the range
+    (z 51..101) gets under 2 % of the z/w interval, where camera z keeps it linear."""
+    n, f = 1.0, 101.0
+    z = np.linspace(n, f, 10001)
+    c = np.stack([np.zeros_like(z), np.zeros_like(z), z, np.ones_like(z)], -1) @ clip_matrix(1, 1, n, f, style)
+    zw = c[:, 2] / c[:, 3]
+    assert np.all(np.diff(zw) > 0)
+    lo = -1.0 if style == "opengl" else 0.0
+    assert zw[0] == pytest.approx(lo, abs=1e-12) and zw[-1] == pytest.approx(1.0, abs=1e-12)
+    half = np.searchsorted(z, 51.0)
+    assert (zw[-1] - zw[half]) / (zw[-1] - zw[0]) < 0.02
 
 
 def test_outcodes():

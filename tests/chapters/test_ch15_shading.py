@@ -205,6 +205,25 @@ def test_rendered_fog_at_known_depths():
     assert np.all(res.color[0, 0] == 0)   # background is not fogged
 
 
+def test_flat_shading_fogs_per_fragment_not_per_polygon():
+    """The documented choice: a flat-shaded triangle gets one lighting value but fog per pixel
+    (15.10: lighting, then fog, per pixel). A receding flat floor made of 2 triangles, lit by
+    ambient only (colour = m_diff), shows the fog ramp of eq. 15.15 inside each triangle.
+    Tolerance 1e-5 (float32 colour buffer)."""
+    fog = Fog(np.array([0.0, 0.0, 1.0]), 2.0, 10.0, "depth")
+    floor = make_object([[-20, -1, 1], [-20, -1, 21], [20, -1, 21], [20, -1, 1]], [[0, 1, 2], [0, 2, 3]],
+                        normals=[[0, 1, 0]] * 4, shading="flat", material=make_material((1.0, 0.0, 0.0)))
+    res = render(make_scene([floor], fog=fog, far=50.0))
+    g = res.gbuffer
+    column = g["object_id"][:, 32] == 1
+    z = g["depth"][column, 32].astype(float)
+    tri = g["triangle_id"][column, 32]
+    f = np.clip((z - 2.0) / 8.0, 0, 1)
+    np.testing.assert_allclose(res.color[column, 32], np.stack([1 - f, 0 * f, f], -1), atol=1e-5)
+    near = tri[np.argmin(z)]               # within the nearest triangle the fog takes many values
+    assert np.sum(tri == near) > 10 and np.ptp(f[tri == near]) > 0.5
+
+
 def test_attenuation_rings_at_the_formula_radii():
     # a point light 1 unit above a floor, linear d_min = 2, d_max = 4, viewed from straight above:
     # the floor is lit fully where sqrt(r^2 + 1) <= 2 and black where >= 4.
