@@ -7,8 +7,8 @@ a length).  A plane or 2D line is ``(n, d)`` with ``p·n = d``.  A box is ``(box
 A miss is ``t = inf`` with a boolean ``hit`` mask; malformed input raises ``ValueError``.
 
 Modules: :mod:`.ray`, :mod:`.line` (12.2), :mod:`.sphere` (12.3), :mod:`.aabb` (12.4),
-:mod:`.plane` (12.5), :mod:`.triangle` (12.6), :mod:`.polygon` (12.7), :mod:`.closest`
-(13.1-13.5), :mod:`.intersect_lines` (13.7, 13.8, 13.11), :mod:`.intersect_ray` (13.9, 13.12,
+:mod:`.plane` (12.5), :mod:`.triangle` (12.6), :mod:`.polygon` (12.7), :mod:`.polygon_topology`
+(12.7.1-12.7.2), :mod:`.closest` (13.1-13.5), :mod:`.intersect_lines` (13.7, 13.8, 13.11), :mod:`.intersect_ray` (13.9, 13.12,
 13.16), :mod:`.intersect_sphere` (13.13-13.15), :mod:`.intersect_aabb` (13.10, 13.18),
 :mod:`.aabb3` (the AABB3 class, 13.20), :mod:`.batched` (many rays x triangles / boxes).
 """
@@ -80,6 +80,8 @@ from .ray import ray_from_points, ray_from_unit, ray_point, ray_to_points, ray_t
 from .sphere import (
     bounding_sphere,
     circle_area,
+    circle_point,
+    circle_point_at_length,
     circumference,
     diameter,
     sphere_contains,
@@ -88,7 +90,9 @@ from .sphere import (
 )
 from .triangle import (
     area,
+    area_base_height,
     area_heron,
+    base_and_height,
     barycentric_2d,
     barycentric_3d,
     barycentric_3d_projected,
@@ -123,15 +127,19 @@ __all__ = [
     "aabbs_intersect",
     "angle_sum",
     "area",
+    "area_base_height",
     "area_heron",
     "barycentric_2d",
     "barycentric_3d",
     "barycentric_3d_projected",
+    "base_and_height",
     "best_fit_normal",
     "best_fit_plane",
     "bounding_sphere",
     "centroid",
     "circle_area",
+    "circle_point",
+    "circle_point_at_length",
     "circumcenter",
     "circumference",
     "circumradius",

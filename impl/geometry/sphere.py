@@ -1,4 +1,5 @@
-"""Spheres and circles, 12.3: measures (eq. 12.8-12.10), containment (eq. 12.6), bounding spheres."""
+"""Spheres and circles, 12.3: measures (eq. 12.8-12.10), containment (eq. 12.6), bounding spheres;
+the parametric circle of 12.1."""
 
 import numpy as np
 
@@ -12,6 +13,8 @@ __all__ = [
     "sphere_volume",
     "sphere_contains",
     "bounding_sphere",
+    "circle_point",
+    "circle_point_at_length",
 ]
 
 
@@ -38,6 +41,25 @@ def sphere_surface_area(radius):
 def sphere_volume(radius):
     """Eq. 12.10: ``V = (4/3)πr³``."""
     return 4.0 / 3.0 * np.pi * as_float("radius", radius) ** 3
+
+
+def circle_point(t, center=(0.0, 0.0), radius=1.0):
+    """12.1's parametric circle: ``x(t) = cx + r cos 2πt``, ``y(t) = cy + r sin 2πt``, one turn
+    counter-clockwise (y up) from +x as t goes 0 -> 1; t (...,) gives points (..., 2)."""
+    t = as_float("t", t)
+    c = as_float("center", center)
+    r = as_float("radius", radius)
+    a = 2.0 * np.pi * t
+    return c + r[..., None] * np.stack([np.cos(a), np.sin(a)], axis=-1)
+
+
+def circle_point_at_length(s, center=(0.0, 0.0), radius=1.0):
+    """The same circle with 12.1's alternative range: the parameter is the arc length s in
+    [0, l], l = 2πr (eq. 12.8), so equal steps of s are equal distances along the curve."""
+    s, r = as_float("s", s), as_float("radius", radius)
+    if np.any(r <= 0):
+        raise ValueError(f"circle_point_at_length: expected radius > 0, got {radius}")
+    return circle_point(s / circumference(r), center, r)
 
 
 def sphere_contains(center, radius, p):

@@ -10,12 +10,14 @@ return ``ok = False`` there and ``b = (0, 0, 0)`` (never NaN), as listing 12.3 r
 
 import numpy as np
 
-from ._arrays import as_vectors, dot, pad_to_3d, safe_divide
+from ._arrays import as_float, as_vectors, dot, pad_to_3d, safe_divide
 
 __all__ = [
     "triangle_edges",
     "perimeter",
     "area",
+    "area_base_height",
+    "base_and_height",
     "area_heron",
     "signed_area_2d",
     "barycentric_2d",
@@ -61,6 +63,21 @@ def area(v1, v2, v3):
     v1, v2, v3 = (pad_to_3d(v) for v in _vertices(v1, v2, v3, _dim(v1)))
     e1, e2, _ = triangle_edges(v1, v2, v3)
     return 0.5 * np.linalg.norm(np.cross(e1, e2), axis=-1)
+
+
+def area_base_height(base, height):
+    """Eq. 12.18: ``A = b h / 2``."""
+    return 0.5 * as_float("base", base) * as_float("height", height)
+
+
+def base_and_height(v1, v2, v3):
+    """A base and its height for eq. 12.18: the base is edge e1 (v2 -> v3, opposite v1, length
+    l1) and the height the distance from v1 to the line through it; 2D or 3D vertices."""
+    v1, v2, v3 = (pad_to_3d(v) for v in _vertices(v1, v2, v3, _dim(v1)))
+    e1 = v3 - v2
+    base = np.linalg.norm(e1, axis=-1)
+    height = safe_divide(np.linalg.norm(np.cross(e1, v1 - v2), axis=-1), base)
+    return base, height
 
 
 def area_heron(v1, v2, v3):

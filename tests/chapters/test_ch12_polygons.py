@@ -1,7 +1,10 @@
-"""Chapter 12.7: convexity tests (listing 12.4 and the vertex-normal test) and fanning."""
+"""Chapter 12.7: complex polygons made simple by seams (12.7.1), self-intersection (12.7.2),
+convexity tests (listing 12.4 and the vertex-normal test) and fanning."""
 
 import numpy as np
 import pytest
+
+from impl.geometry import polygon_topology as topo
 
 from impl.geometry import (
     angle_sum,
@@ -116,3 +119,65 @@ def test_max_min_angle_avoids_the_fans_slivers_on_a_stretched_polygon(n):
     # (min angle 0.12-0.19 rad), the diagonal split keeps it above 0.36 rad
     polygon = _regular(n) * [3.0, 1.0]
     assert _min_angle(polygon, triangulate_max_min_angle(polygon)) > 2.5 * _min_angle(polygon, fan_indices(n))
+
+
+# ---- 12.7.1 complex polygons made simple by seams, 12.7.2 self-intersection --------------------
+def _ring(x0, y0, x1, y1, clockwise=True):
+    r = np.array([[x0, y0], [x0, y1], [x1, y1], [x1, y0]], float)   # clockwise, y up
+    return r if clockwise else r[::-1]
+
+
+U_SHAPE = np.array([[0.0, 0], [0, 10], [3, 10], [3, 3], [7, 3], [7, 10], [10, 10], [10, 0]])   # clockwise
+
+
+@pytest.mark.parametrize("outer, holes", [
+    (_ring(0, 0, 10, 10), [_ring(2, 2, 4, 4, clockwise=False)]),
+    (_ring(0, 0, 10, 10), [_ring(2, 2, 4, 4), _ring(6, 6, 8, 8), _ring(6, 1, 8, 3, clockwise=False)]),
+    (U_SHAPE, [_ring(1, 4, 2, 8), _ring(8, 4, 9, 8), _ring(2, 1, 8, 2)]),
+    (_regular(12, 5.0), [_regular(5, 1.0)[::-1] + [1.5, 0.5], _ring(-3, -1, -2, 1)]),
+])
+def test_holes_become_a_simple_polygon_with_seam_edges(outer, holes):
+    """Fig. 12.27: per hole one pair of coincident opposite seam edges; the result is one
+    boundary, not self-intersecting, with area outer - holes and the interior outer minus holes
+    (even-odd at 2000 random points). Tolerances: 1e-9 on areas of size ~100 (float64 sums)."""
+    res = topo.bridge_holes(outer, holes)
+    v, n = res.vertices, len(res.vertices)
+    assert n == len(outer) + sum(len(h) + 2 for h in holes) and len(res.seams) == len(holes)
+    for a, b in res.seams:
+        assert np.array_equal(v[a], v[(b + 1) % n]) and np.array_equal(v[(a + 1) % n], v[b])
+    hole_area = sum(abs(polygon_signed_area_2d(h)) for h in holes)
+    assert polygon_signed_area_2d(v) == pytest.approx(polygon_signed_area_2d(outer) - hole_area, abs=1e-9)
+    assert not topo.is_self_intersecting(v)
+    pts = np.random.default_rng(3).uniform(v.min(0) - 1, v.max(0) + 1, (2000, 2))
+    expect = topo.point_in_polygon(outer, pts)
+    for h in holes:
+        expect &= ~topo.point_in_polygon(h, pts)
+    assert np.array_equal(topo.point_in_polygon(v, pts), expect)
+
+
+def test_bridge_holes_bad_input():
+    with pytest.raises(ValueError, match="clockwise"):
+        topo.bridge_holes(_ring(0, 0, 10, 10, clockwise=False))
+    with pytest.raises(ValueError, match=r"holes\[0\] is not inside"):
+        topo.bridge_holes(_ring(0, 0, 10, 10), [_ring(12, 2, 14, 4)])
+    with pytest.raises(ValueError, match=r"holes\[1\]"):
+        topo.bridge_holes(_ring(0, 0, 10, 10), [_ring(2, 2, 4, 4), [[2.5, 2.5], [2.5, 3.5], [3.5, 3.0]]])
+
+
+@pytest.mark.parametrize("name, poly, crossing", [
+    ("square", SQUARE, False),
+    ("concave L", L_SHAPE, False),
+    ("U", U_SHAPE, False),
+    ("bow tie", [[0, 0], [1, 1], [1, 0], [0, 1]], True),
+    ("pentagram", _regular(5)[[0, 2, 4, 1, 3]], True),
+    ("vertex on an edge (T)", [[0, 0], [0, 4], [4, 4], [4, 0], [2, 0], [2, 4], [1, 1]], True),
+    ("collinear overlap", [[0, 0], [0, 2], [3, 2], [3, 0], [1, 0], [1, 1], [2, 1], [2, 0]], True),
+    ("seam pair only", [[0, 0], [0, 4], [4, 4], [4, 0], [1, 0], [1, 1], [2, 1], [2, 2], [1, 2], [1, 1], [1, 0]], False),
+])
+def test_self_intersection_12_7_2(name, poly, crossing):
+    assert topo.is_self_intersecting(np.asarray(poly, float)) == crossing, name
+
+
+def test_self_intersections_names_the_crossing_edges():
+    assert topo.self_intersections([[0, 0], [1, 1], [1, 0], [0, 1]]) == [(0, 2)]
+    assert len(topo.self_intersections(_regular(5)[[0, 2, 4, 1, 3]])) == 5

@@ -16,6 +16,8 @@ from impl.geometry import (
     aabb_size,
     bounding_sphere,
     circle_area,
+    circle_point,
+    circle_point_at_length,
     circumference,
     diameter,
     sphere_contains,
@@ -25,6 +27,25 @@ from impl.geometry import (
 )
 
 RNG = np.random.default_rng(1204)
+
+
+def test_parametric_circle_12_1():
+    """x = cos 2 pi t, y = sin 2 pi t for t in [0, 1] (12.1): starts on +x, a quarter turn
+    counter-clockwise reaches +y, every point at distance r; the arc-length form steps equal
+    distances. Tolerance 1e-12 (float64 trig of angles up to 2 pi)."""
+    np.testing.assert_allclose(circle_point([0.0, 0.25, 0.5, 0.75, 1.0]),
+                               [[1, 0], [0, 1], [-1, 0], [0, -1], [1, 0]], atol=1e-12)
+    t = np.linspace(0, 1, 101)
+    p = circle_point(t, center=(2.0, -1.0), radius=3.0)
+    np.testing.assert_allclose(np.linalg.norm(p - [2.0, -1.0], axis=-1), 3.0, rtol=1e-12)
+    np.testing.assert_allclose(sphere_contains([2.0, -1.0], 3.0 + 1e-9, p), True)
+    s = np.linspace(0, circumference(3.0), 61)
+    q = circle_point_at_length(s, (2.0, -1.0), 3.0)
+    chords = np.linalg.norm(np.diff(q, axis=0), axis=-1)
+    np.testing.assert_allclose(chords, 2 * 3.0 * np.sin(np.pi / 60), rtol=1e-12)   # equal arcs
+    np.testing.assert_allclose(q[[0, -1]], p[[0, -1]], atol=1e-12)
+    with pytest.raises(ValueError, match="radius"):
+        circle_point_at_length(1.0, radius=0.0)
 
 
 def test_sphere_measures_and_their_derivatives():

@@ -6,7 +6,9 @@ import pytest
 
 from impl.geometry import (
     area,
+    area_base_height,
     area_heron,
+    base_and_height,
     barycentric_2d,
     barycentric_3d,
     barycentric_3d_projected,
@@ -35,6 +37,19 @@ def test_heron_cross_product_and_eq_12_20_agree():
     np.testing.assert_allclose(area_heron(*v), np.abs(signed), rtol=1e-6, atol=1e-9)
     v3 = _random_triangles(200)
     np.testing.assert_allclose(area_heron(*v3), area(*v3), rtol=1e-6, atol=1e-9)
+
+
+def test_eq_12_18_base_times_height_over_two():
+    """A = b h / 2 with the base e1 and the height from v1, against |e1 x e2| / 2 (12.6.2) for
+    random 2D and 3D triangles (rtol 1e-9: float64, a few operations), and a 3-4-5 example."""
+    assert area_base_height(4.0, 3.0) == 6.0
+    b, h = base_and_height([0.0, 3.0], [0.0, 0.0], [4.0, 0.0])      # base v2v3 along x, v1 above
+    assert (float(b), float(h)) == (4.0, 3.0)
+    for dim in (2, 3):
+        v = _random_triangles(200, dim)
+        b, h = base_and_height(*v)
+        np.testing.assert_allclose(area_base_height(b, h), area(*v), rtol=1e-9)
+        np.testing.assert_allclose(b, np.linalg.norm(v[2] - v[1], axis=-1), rtol=1e-15)
 
 
 def test_eq_12_20_is_positive_for_clockwise_in_y_up():
