@@ -9,6 +9,7 @@ the mesh non-manifold (link condition) or flip a triangle.
 """
 
 import heapq
+from bisect import bisect_left
 from dataclasses import dataclass
 
 import numpy as np
@@ -98,6 +99,29 @@ def decimate(mesh: TriMesh, target_triangles: int) -> TriMesh:
     remain or no legal collapse is left. Boundary vertices stay put; the result stays
     manifold and consistently wound if the input was. Normals are not recomputed;
     the attributes of the kept vertex survive (14.4.5)."""
+    positions, indices, alive, _ = _decimation(mesh, target_triangles)
+    result = TriMesh(positions, indices[alive], mesh.normals, mesh.uvs)
+    return result.remove_unused_vertices()
+
+
+def collapse_sequence(mesh: TriMesh, target_triangles: int = 0) -> list[tuple[int, int, np.ndarray]]:
+    """The collapses :func:`decimate` makes, in order, as ``(keep, gone, position)`` in the
+    numbering of the mesh each is applied to (``collapse_edge`` deletes ``gone`` and shifts the
+    indices above it): replaying them with :func:`collapse_edge` from ``mesh`` reproduces the
+    decimated mesh (14.4.5: "record the collapses offline and replay them")."""
+    _, _, _, log = _decimation(mesh, target_triangles)
+    present = list(range(mesh.vertex_count))        # original ids still in the mesh, sorted
+    out = []
+    for a, b, p in log:
+        ka, kb = bisect_left(present, a), bisect_left(present, b)
+        out.append((ka, kb, p))
+        del present[kb]
+    return out
+
+
+def _decimation(mesh: TriMesh, target_triangles: int):
+    """decimate's state: (positions, indices, alive triangles, [(keep, gone, position)] in
+    original vertex ids)."""
     if not isinstance(target_triangles, (int, np.integer)) or target_triangles < 0:
         raise ValueError(f"target_triangles: expected an integer >= 0, got {target_triangles!r}")
     positions = mesh.positions.copy()
@@ -160,6 +184,7 @@ def decimate(mesh: TriMesh, target_triangles: int) -> TriMesh:
         return bool(np.all(np.einsum("ij,ij->i", before, after) > 0))   # no flipped triangle
 
     triangles = int(alive.sum())
+    log = []
     while triangles > target_triangles and heap:
         error, a, b, va, vb = heapq.heappop(heap)
         if va != version[a] or vb != version[b] or not tris_of[a] or not tris_of[b]:
@@ -179,11 +204,11 @@ def decimate(mesh: TriMesh, target_triangles: int) -> TriMesh:
             tris_of[a].add(t)
         tris_of[b] = set()
         positions[a] = p
+        log.append((a, b, p.copy()))
         quadric[a] += quadric[b]
         triangles -= len(shared)
         version[a] += 1                   # only the edges at a changed cost
         version[b] += 1
         for u in neighbours(a):
             push(a, u) if a < u else push(u, a)
-    result = TriMesh(positions, indices[alive], mesh.normals, mesh.uvs)
-    return result.remove_unused_vertices()
+    return positions, indices, alive, log
