@@ -11,7 +11,7 @@ import numpy as np
 from ._arrays import as_float
 
 __all__ = [
-    "transpose", "product", "vector_product", "determinant_2x2", "determinant_3x3",
+    "is_square", "is_diagonal", "transpose", "product", "vector_product", "determinant_2x2", "determinant_3x3",
     "determinant_4x4", "determinant", "minor", "cofactor", "cofactor_matrix", "adjoint",
     "inverse", "is_orthogonal", "orthogonality_error", "gram_schmidt", "orthogonalize",
 ]
@@ -23,6 +23,23 @@ def _square(m, name="m", sizes=None):
         want = " or ".join(f"(..., {k}, {k})" for k in sizes) if sizes else "(..., n, n)"
         raise ValueError(f"{name}: expected a square matrix of shape {want}, got shape {m.shape}")
     return m
+
+
+def is_square(m):
+    """7.1.2: as many rows as columns (on the last two axes)."""
+    m = np.asarray(m)
+    if m.ndim < 2:
+        raise ValueError(f"is_square: expected an array of shape (..., r, c), got shape {m.shape}")
+    return m.shape[-1] == m.shape[-2]
+
+
+def is_diagonal(m):
+    """7.1.2: square with every off-diagonal entry 0 (mask over the batch)."""
+    m = as_float(m)
+    if not is_square(m):
+        return np.zeros(m.shape[:-2], dtype=bool)
+    off = ~np.eye(m.shape[-1], dtype=bool)
+    return ~np.any((m != 0) & off, axis=(-2, -1))
 
 
 def transpose(m):

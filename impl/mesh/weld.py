@@ -5,8 +5,9 @@ capture used ones (fig. 14.10); positions are never averaged (fig. 14.12) and ea
 is compared with the *original* position of earlier representatives only, so a chain
 A-B-C with |AB|, |BC| <= tol < |AC| welds B to A and leaves C on its own; triangles made
 degenerate by the weld are deleted (fig. 14.11). Vertices are visited in index order and
-join the lowest-index representative within the tolerance (a spatial hash keeps it
-expected linear time, as the book's class promises).
+join the lowest-index representative within the tolerance (a spatial hash keeps the
+neighbour search expected linear, as the book's class promises; building the hash sorts the
+cell keys, n log n: tests/benchmarks/bench_mesh.py measures the time per corner by size).
 """
 
 import math

@@ -1,4 +1,5 @@
-"""Benchmark of impl.mesh (chapter 14): welding, vertex normals, vertex-cache quality.
+"""Benchmark of impl.mesh (chapter 14): welding (and its linear expected time, 14.4.2), vertex
+normals, vertex-cache quality.
 
 Run: python tests/benchmarks/bench_mesh.py  (figures are ratios against anchors measured
 in the same run; the machine is shared, so absolute times are noisy).
@@ -16,6 +17,26 @@ from impl.mesh.generators import plane, teapot, uv_sphere  # noqa: E402
 from impl.mesh.normals import vertex_normals  # noqa: E402
 from impl.mesh.vertex_cache import optimize_triangle_order, simulate_fifo_cache  # noqa: E402
 from impl.mesh.weld import detach, weld, weld_map  # noqa: E402
+
+
+def weld_scaling(sizes=((68, 72), (96, 104), (136, 146), (192, 208), (272, 290))):
+    """Welding's expected time (14.4.2): time per corner at each size (29k to 470k corners, all
+    beyond the CPU caches) relative to the smallest. Linear stays at 1, n log n grows by the log
+    ratio (shown), all-pairs by the size ratio. The neighbour search is a spatial hash (expected
+    linear); building it sorts the cell keys (np.unique, n log n). Returns table lines."""
+    rows, base = [], None
+    for rings, segments in sizes:
+        soup = detach(uv_sphere(rings=rings, segments=segments))
+        n = len(soup.positions)
+        t = best_of(lambda: weld_map(soup.positions, 1e-9), 5)
+        per = t / n
+        base = base or (per, n)
+        rows.append(f"| {n} | {t * 1e3:.2f} | {per / base[0]:.2f} | {n / base[1]:.1f} | "
+                    f"{np.log(n) / np.log(base[1]):.2f} |")
+    return (["", "Welding's expected time (14.4.2): weld_map on detached uv spheres, time per corner relative "
+             "to the smallest size (1 = linear).", "",
+             "| corners | time (ms) | time per corner / smallest's | size / smallest | log(size) / log(smallest) |",
+             "|---|---|---|---|---|"] + rows)
 
 
 def main():
@@ -60,6 +81,7 @@ def main():
               f"{simulate_fifo_cache(shuffled).acmr:.3f} | {simulate_fifo_cache(ordered).acmr:.3f} |",
               f"| teapot(16) ({pot.triangle_count} triangles) | {simulate_fifo_cache(pot.indices).acmr:.3f} | - | "
               f"{simulate_fifo_cache(optimize_triangle_order(pot.indices, 16)).acmr:.3f} |"]
+    lines += weld_scaling()
     text = "\n".join(lines) + "\n"
     print(text)
     out = Path(__file__).parent / "results" / "mesh.md"

@@ -43,12 +43,39 @@ def test_object_to_world_is_rotate_then_translate():
 
 
 def test_exercise_2_one_reading():
-    # exercise 6 of 3.6 (ambiguous): counter-clockwise 42 deg seen from above = -42 deg in LH
+    """3.6 exercise 2 (ambiguous): one reading, object->world = rotate 42 deg counter-clockwise
+    seen from above (heading -42 deg in the left-handed frame, R_y(-42 deg)) then translate by
+    [12, 0, 6]. The book's matrix to 6 decimals (atol 1e-6); points through Matrix4x3."""
     r = transform.rotate_y(math.radians(-42))
-    expected = [[0.743145, 0, 0.669131], [0, 1, 0], [-0.669131, 0, 0.743145]]
+    expected = np.array([[0.743145, 0, 0.669131], [0, 1, 0], [-0.669131, 0, 0.743145]])
     assert np.allclose(r, expected, atol=1e-6)
-    # a point at the object origin ends at the translation [12, 0, 6]
-    assert np.allclose(np.zeros(3) @ r + [12, 0, 6], [12, 0, 6])
+    m = Matrix4x3().setup_local_to_parent(Vector3(12, 0, 6), EulerAngles(math.radians(-42), 0, 0))
+    assert list(Vector3() * m) == pytest.approx([12, 0, 6], abs=1e-12)          # the object origin
+    for axis, row in zip((Vector3(1, 0, 0), Vector3(0, 0, 1)), (expected[0], expected[2])):
+        assert list(axis * m) == pytest.approx((row + [12, 0, 6]).tolist(), abs=1e-6)
+    east = Vector3(1, 0, 0) * m - Vector3(12, 0, 6)
+    assert east.z > 0          # counter-clockwise from above turns +x (east) toward +z (north)
+
+
+def test_lamp_example_3_5():
+    """3.5: the lamp at (0, 100) on the robot (2D, x right, y up) rotated 45 deg: the point turns
+    counter-clockwise to (-70.71, 70.71) in inertial space, on the -x, +y side (the figure's
+    "about (-300, 600)" is read at the figure's scale, which the text does not give), while the
+    axes turn the opposite way (clockwise); then inertial -> world is the robot's translation
+    only, putting the lamp on the positive side of both world axes (the figure's "(1200, 1000)").
+    Through the classes: bank +45 deg turns points counter-clockwise as seen from -z."""
+    lamp = np.array([0.0, 100.0])
+    inertial = lamp @ transform.rotation_2d(math.radians(45))
+    np.testing.assert_allclose(inertial, [-50 * math.sqrt(2), 50 * math.sqrt(2)], atol=1e-12)
+    axes = transform.rotation_2d(math.radians(-45))          # inertial axes, in object coordinates
+    np.testing.assert_allclose([lamp @ axes[0], lamp @ axes[1]], inertial, atol=1e-12)
+    robot = Vector3(1270.0, 930.0, 0.0)
+    m = Matrix4x3().setup_local_to_parent(robot, EulerAngles(0, 0, math.radians(45)))
+    world = Vector3(0, 100, 0) * m
+    assert list(world) == pytest.approx([1270 + inertial[0], 930 + inertial[1], 0], abs=1e-9)
+    assert world.x > 0 and world.y > 0
+    back = world * Matrix4x3().setup_parent_to_local(robot, EulerAngles(0, 0, math.radians(45)))
+    assert list(back) == pytest.approx([0, 100, 0], abs=1e-9)
 
 
 def test_rotation_matrix_directions_are_inverse():

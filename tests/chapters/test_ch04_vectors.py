@@ -16,11 +16,20 @@ def test_exercise_1b_component_sum():
 
 
 def test_eq_4_1_component_indexing_erratum():
-    # printed c = [5 6 7 8] with c1 = cx = 6 ... c4 = cw = 9; the rule is c_i = component i,
-    # so x, y, z are components 1, 2, 3 (0-based 0, 1, 2) in Vector3 and in its array form
-    v = Vector3.from_array(np.array([6, 7, 8]))
-    assert (v.x, v.y, v.z) == (6, 7, 8)
-    assert list(v) == [6, 7, 8] and v.to_array().tolist() == [6, 7, 8]
+    """Eq. 4.1 prints c = [5 6 7 8] next to c1 = cx = 6 ... c4 = cw = 9: the printed vector and
+    its listed components disagree. Under the rule c_i = component i (1-based), x, y, z, w the
+    1st to 4th, the listed components belong to c = [6 7 8 9]: the printed vector gives 5..8."""
+    listed = {"x": 6, "y": 7, "z": 8, "w": 9}                    # c1 = cx = 6 ... c4 = cw = 9
+    printed = [5, 6, 7, 8]
+    names = ("x", "y", "z", "w")                                 # 4.1: the 4th component is w
+    assert [printed[i] for i in range(4)] != [listed[n] for n in names]     # the erratum
+    c = [listed[n] for n in names]
+    assert c == [6, 7, 8, 9]
+    v = Vector3.from_array(np.array(c[:3]))                     # Vector3 names the first three
+    assert (v.x, v.y, v.z) == (listed["x"], listed["y"], listed["z"])
+    assert list(v) == c[:3] and v.to_array().tolist() == c[:3]
+    p = Vector3.from_array(printed[:3])
+    assert (p.x, p.y, p.z) == (5, 6, 7) != (listed["x"], listed["y"], listed["z"])
 
 
 def test_displacement_steps_in_any_order():

@@ -1,5 +1,7 @@
 """Chapter 7: matrices (7.1 examples, 7.3 exercises, test ideas)."""
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
@@ -37,18 +39,24 @@ def test_identity_and_scalar_multiple():
 
 
 def test_exercise_1_dimensions_and_legal_products():
+    """7.3 exercise 1: which matrices are square or diagonal (B = diag(kx, ky), kx = 2, ky = 3),
+    which products are legal and their sizes, the transposes."""
     a = np.array([[13, 4, -8], [12, 0, 6], [-3, -1, 5], [10, -2, 5]], dtype=float)
     b = np.diag([2.0, 3.0])
     c = np.array([[15.0, 8], [-7, 3]])
     d = np.array([[0.0, 1, 2]])
     e = np.arange(10.0).reshape(5, 2)
     f = np.array([[1.0], [2], [3], [4]])
-    assert [m.shape for m in (a, b, c, d, e, f)] == [(4, 3), (2, 2), (2, 2), (1, 3), (5, 2), (4, 1)]
-    assert Mx.product(b, c).shape == (2, 2)
-    for x, y in ((d, a), (a, d), (a, f), (e.T, b)):
-        with pytest.raises(ValueError):
+    mats = dict(A=a, B=b, C=c, D=d, E=e, F=f)
+    assert [k for k, m in mats.items() if Mx.is_square(m)] == ["B", "C"]
+    assert [k for k, m in mats.items() if Mx.is_diagonal(m)] == ["B"]
+    assert Mx.product(b, c).tolist() == [[30, 16], [-21, 9]]                 # BC: the one legal product
+    for x, y in ((d, a), (a, d), (a, f), (Mx.transpose(e), b), (d, f)):     # DA AD AF E^T B, and DF of DFA
+        with pytest.raises(ValueError, match="inner|needed"):
             Mx.product(x, y)
     assert Mx.transpose(a).tolist() == [[13, 12, -3, 10], [4, 0, -1, -2], [-8, 6, 5, 5]]
+    assert Mx.transpose(e).shape == (2, 5) and np.array_equal(Mx.transpose(b), b)
+    assert Mx.is_diagonal(np.stack([b, c])).tolist() == [True, False]       # batched
 
 
 def test_exercise_2_products():
@@ -87,14 +95,21 @@ def test_rows_are_images_of_basis_vectors():
 @PROPS
 @given(mat3, mat3, mat3, vec3)
 def test_product_laws(a, b, c, v):
+    """7.1.6 laws with the library's product (Eq 7.6) and vector product (Eq 7.7), each also
+    against the sum c_ij = sum_k a_ik b_kj written out. Entries up to 10: atol 1e-6 on sums of
+    products of order 1e2, 1e-3 on triple products of order 1e4 (float64)."""
+    P, VP, T = Mx.product, Mx.vector_product, Mx.transpose
     tol = dict(rtol=1e-9, atol=1e-6)
-    assert np.allclose(Mx.transpose(a @ b), Mx.transpose(b) @ Mx.transpose(a), **tol)
-    assert np.allclose((a @ b) @ c, a @ (b @ c), rtol=1e-9, atol=1e-3)
-    assert np.allclose(Mx.vector_product(Mx.vector_product(v, a), b), Mx.vector_product(v, a @ b),
-                       rtol=1e-9, atol=1e-3)
+    explicit = np.array([[sum(a[i, k] * b[k, j] for k in range(3)) for j in range(3)] for i in range(3)])
+    assert np.allclose(P(a, b), explicit, **tol)
+    assert np.allclose(T(P(a, b)), P(T(b), T(a)), **tol)
+    assert np.allclose(P(P(a, b), c), P(a, P(b, c)), rtol=1e-9, atol=1e-3)
+    assert np.allclose(P(2.5 * a, b), 2.5 * P(a, b), rtol=1e-9, atol=1e-3)     # (kA)B = k(AB)
+    assert np.allclose(VP(VP(v, a), b), VP(v, P(a, b)), rtol=1e-9, atol=1e-3)
+    assert np.allclose(VP(v, a), [sum(v[k] * a[k, j] for k in range(3)) for j in range(3)], **tol)
     # row vs column: v M == (M^T v^T)^T
-    assert np.allclose(Mx.vector_product(v, a), (Mx.transpose(a) @ v[:, None])[:, 0], **tol)
-    assert np.allclose(Mx.vector_product(v + v, a), 2 * Mx.vector_product(v, a), **tol)
+    assert np.allclose(VP(v, a), P(T(a), v[:, None])[:, 0], **tol)
+    assert np.allclose(VP(v + v, a), 2 * VP(v, a), **tol)
 
 
 def test_not_commutative():
@@ -110,3 +125,23 @@ def test_batched_and_float32():
     m = np.ones((7, 3, 3), dtype=np.float32)
     assert Mx.transpose(m).dtype == np.float32 and Mx.product(m, m).shape == (7, 3, 3)
     assert Mx.vector_product(np.ones((7, 3), np.float32), m).dtype == np.float32
+
+
+def test_7_2_worked_examples():
+    """7.2: M = [[2, 1], [-1, 2]] maps the basis to its rows, a rotation by atan(1/2) = 26.57 deg
+    counter-clockwise times sqrt(5); M = [[0.707, -0.707, 0], [1.25, 1.25, 0], [0, 0, 1]] is a
+    45 deg clockwise rotation about z (x right, y up as drawn; R_z(-45 deg), eq. 8.4) after a
+    non-uniform scale along y (1.25 sqrt 2), with z unaffected. atol 1e-12 for the exact 2D case,
+    5e-4 for the 3-digit 0.707."""
+    m2 = np.array([[2.0, 1.0], [-1.0, 2.0]])
+    assert Mx.vector_product([1.0, 0.0], m2).tolist() == [2, 1] and Mx.vector_product([0.0, 1.0], m2).tolist() == [-1, 2]
+    angle = math.atan2(*Mx.vector_product([1.0, 0.0], m2)[::-1])
+    assert math.degrees(angle) == pytest.approx(26.57, abs=5e-3)
+    np.testing.assert_allclose(m2, math.sqrt(5) * transform.rotation_2d(angle), atol=1e-12)
+    assert Mx.determinant(m2) == pytest.approx(5.0)                    # areas scale by |det| = 5
+    m3 = np.array([[0.707, -0.707, 0], [1.25, 1.25, 0], [0, 0, 1]])
+    expected = Mx.product(transform.scale([1.0, 1.25 * math.sqrt(2), 1.0]), transform.rotate_z(math.radians(-45)))
+    np.testing.assert_allclose(m3, expected, atol=5e-4)
+    assert Mx.vector_product([0.0, 0.0, 1.0], m3).tolist() == [0, 0, 1]
+    x_image = Mx.vector_product([1.0, 0.0, 0.0], m3)
+    assert math.degrees(math.atan2(x_image[1], x_image[0])) == pytest.approx(-45.0)   # clockwise as drawn

@@ -62,6 +62,17 @@ def test_euler_angles_basics():
         EulerAngles.from_array([1, 2])
 
 
+def test_euler_angles_identity_constant():
+    """Listing 11.2's kEulerAnglesIdentity = (0, 0, 0): the identity orientation in every form."""
+    from impl.math.euler_angles import K_EULER_ANGLES_IDENTITY as K
+    assert (K.heading, K.pitch, K.bank) == (0.0, 0.0, 0.0) and K == EulerAngles()
+    assert RotationMatrix().setup(K).to_array().tolist() == np.eye(3).tolist()
+    q = Quaternion().set_to_rotate_object_to_inertial(K)
+    assert list(q) == [1, 0, 0, 0]
+    assert list(Vector3(1, 2, 3) * Matrix4x3().setup_local_to_parent(Vector3(), K)) == [1, 2, 3]
+    assert list(EulerAngles(*K).canonize()) == [0, 0, 0] and list(K) == [0, 0, 0]
+
+
 def test_euler_angles_canonize_book_example_and_gimbal_fix():
     e = EulerAngles(0.3, 2.0, 0.1).canonize()
     assert list(e) == pytest.approx([-2.841593, 1.141593, -3.041593], abs=1e-6)

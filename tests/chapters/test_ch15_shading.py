@@ -51,20 +51,27 @@ def test_colour_clamp_versus_scaling_by_the_largest_component():
 
 
 def test_reflection_vector_is_unit_and_mirrors_l_about_n():
+    """Eq. 15.8's r = 2(n.l)n - l in the kernel: for random n and l, an eye placed along the
+    mirror image of l about n (computed independently: -l reflected by eq. 8.12's plane
+    reflection, impl.math.transform.reflect) gets the full Phong highlight (v.r)^m = 1, and an
+    eye 10 deg off r gets cos(10 deg)^m. Tolerance 1e-9 (float64 kernel)."""
+    from impl.math import transform as T
     rng = np.random.default_rng(5)
-    n = rng.normal(size=(100, 3))
-    n /= np.linalg.norm(n, axis=1, keepdims=True)
-    l = rng.normal(size=(100, 3))
-    l /= np.linalg.norm(l, axis=1, keepdims=True)
-    ndl = np.einsum("ij,ij->i", n, l)[:, None]
-    r = 2 * ndl * n - l                                   # eq. 15.8's r
-    assert np.allclose(np.linalg.norm(r, axis=1), 1, atol=1e-12)
-    assert np.allclose(np.einsum("ij,ij->i", r, n), ndl[:, 0], atol=1e-12)
-    # the Phong term in the kernel is (v . r)^m with that r: v = r gives the full highlight
-    p, nn = np.zeros((1, 3)), np.array([[0.0, 1.0, 0.0]])
-    light = directional(-np.array([1.0, 1.0, 0.0]) / math.sqrt(2))  # l = (1, 1, 0)/sqrt 2
-    f = frame_for(eye=(-3.0, 3.0, 0.0), lighting=Lighting(specular_model="phong"))  # v along r
-    assert shade_points(p, nn, 50.0, pack_lights([light]), f)[1][0, 0] == pytest.approx(1.0)
+    p, gls = np.zeros((1, 3)), 50.0
+    for _ in range(20):
+        n = rng.normal(size=3)
+        n /= np.linalg.norm(n)
+        l = rng.normal(size=3)
+        l /= np.linalg.norm(l)
+        r = -(l @ T.reflect(n))                               # the mirror direction of l about n
+        assert np.linalg.norm(r) == pytest.approx(1.0, abs=1e-12)
+        light = directional(-l)                                # travels opposite to l
+        f = frame_for(eye=tuple(3.0 * r), lighting=Lighting(specular_model="phong"))
+        assert shade_points(p, [n], gls, pack_lights([light]), f)[1][0, 0] == pytest.approx(1.0, abs=1e-9)
+        off = r @ T.rotate_axis(np.cross(r, n) / np.linalg.norm(np.cross(r, n)), math.radians(10))
+        f = frame_for(eye=tuple(3.0 * off), lighting=Lighting(specular_model="phong"))
+        expected = math.cos(math.radians(10)) ** gls
+        assert shade_points(p, [n], gls, pack_lights([light]), f)[1][0, 0] == pytest.approx(expected, abs=1e-9)
 
 
 def test_lambert_is_zero_from_behind_and_no_specular_straight_behind():
@@ -106,6 +113,23 @@ def test_attenuation_never_touches_ambient_and_sums_linearly():
     inv = Light("point", np.ones(3), np.ones(3), np.array([0.0, 0.0, -4.0]), None, Attenuation("inverse_square"))
     d3, _, _ = shade_points([[0, 0, 0]], [[0, 0, -1]], 1.0, pack_lights([inv]), frame_for(eye=(0, 0, -5)))
     assert d3[0, 0] == pytest.approx(1 / 16)
+
+
+def test_directional_lights_never_attenuate():
+    """15.4.7: attenuation is for point and spot lights; a directional light at any distance has
+    intensity 1, even if a fixture gave it an attenuation model (impl and reference)."""
+    from reference.book_shading import light_sums
+    sun = Light("directional", np.ones(3), np.ones(3), None, np.array([0.0, 0.0, 1.0]),
+                Attenuation("linear", 1.0, 2.0))
+    p = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 1e3], [5e4, -3e4, 1e5]])
+    n = np.tile([0.0, 0.0, -1.0], (3, 1))
+    d, _, _ = shade_points(p, n, 1.0, pack_lights([sun]), frame_for(eye=(0, 0, -5)))
+    np.testing.assert_array_equal(d, 1.0)
+    scene = make_scene([], lights=[sun], ambient=(0, 0, 0), position=(0, 0, -5))
+    diff, _ = light_sums(scene, p, n, 1.0)
+    np.testing.assert_array_equal(diff, 1.0)
+    point = Light("point", np.ones(3), np.ones(3), np.array([0.0, 0.0, -1.5]), None, Attenuation("linear", 1.0, 2.0))
+    assert shade_points(p[:1], n[:1], 1.0, pack_lights([point]), frame_for(eye=(0, 0, -5)))[0][0, 0] == pytest.approx(0.5)
 
 
 def test_spot_cone_linear_in_angle():

@@ -63,6 +63,33 @@ def test_grid_nearest_cell_with_ring_never_misses_a_cell_sized_object():
         assert without_ring <= found
 
 
+def test_3d_grid_over_all_three_axes():
+    """16.3's grid in 3D (axes = (0, 1, 2)): cells are boxes, a cell-sized object is found from any
+    query box it overlaps (with the one-cell ring), the visited block is the product of the per-axis
+    ranges, and a box query equals brute force after the exact overlap test."""
+    rng = np.random.default_rng(7)
+    centers = rng.uniform(0, 40, (600, 3))
+    half = rng.uniform(0.01, 2.0, (600, 3))            # extents <= 4 = one cell
+    lo, hi = centers - half, centers + half
+    grid = Grid(lo, hi, cell_size=4.0, axes=(0, 1, 2))
+    assert len(grid.shape) == 3 and grid.cell_count == int(np.prod(grid.shape)) and len(grid.unbinned) == 0
+    assert grid.cell_of(centers[17]) == tuple(np.floor((centers[17] - grid.origin) / 4.0).astype(int))
+    assert 17 in grid.objects_in_cell(grid.cell_of(centers[17]))
+    for _ in range(40):
+        qlo = rng.uniform(-4, 40, 3)
+        qhi = qlo + rng.uniform(0, 10, 3)
+        q = grid.query(qlo, qhi)
+        overlap = np.flatnonzero(np.all((lo <= qhi) & (hi >= qlo), axis=1))
+        assert set(overlap) <= set(q.objects)
+        chosen = q.objects[np.all((lo[q.objects] <= qhi) & (hi[q.objects] >= qlo), axis=1)]
+        np.testing.assert_array_equal(chosen, overlap)
+        assert q.cells_visited == int(np.prod([b - a for a, b in q.cell_range])) and len(q.cell_range) == 3
+    # the y axis matters in 3D: a query above everything finds nothing, the 2D ground grid finds all below
+    above = grid.query([0, 100, 0], [40, 101, 40])
+    assert above.objects.size == 0
+    assert Grid(lo, hi, cell_size=4.0).query([0, 100, 0], [40, 101, 40]).objects.size > 0
+
+
 def test_grid_keeps_oversized_and_outside_objects_unbinned():
     lo = np.array([[0, 0, 0], [0, 0, 0], [100, 0, 100]], float)
     hi = np.array([[1, 1, 1], [30, 1, 1], [101, 1, 101]], float)
