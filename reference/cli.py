@@ -18,6 +18,7 @@ import time
 from pathlib import Path
 
 from . import goldens, project
+from .fuzz import run as fuzz_run
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -36,6 +37,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="fixtures folder (default: the ini file's harness_scenes_dir, else tests/scenes)")
     r.add_argument("--root", type=project.resolve, default=None,
                    help="goldens folder (default: the ini file's harness_golden_dir, else golden/)")
+    fuzz_run.add_parser(sub)
     return p
 
 
@@ -141,6 +143,8 @@ def main(argv=None) -> int:
     try:
         if args.command == "render":
             return run_render(args)
+        if args.command == "fuzz":
+            return fuzz_run.main(args)
     except ModuleNotFoundError as exc:     # the suite extra is not installed
         print(f"error: python -m reference {args.command} needs the Python package {exc.name}, "
               f"which is not installed; install it with: pip install \"mathprimer3d[suite]\"",
