@@ -187,3 +187,24 @@ def test_depth_order_swap_is_no_tie(loaded):
     ties = find_ties(wrong.gbuffer, golden.gbuffer, GPARAMS, scene)
     swapped = wrong.gbuffer["object_id"] != golden.gbuffer["object_id"]
     assert swapped.mean() > 0.05 and not ties.mask[swapped].any()
+
+
+def test_report_page_shows_the_tie_class_and_count(loaded, tmp_path):
+    """The scene page's G-buffer error map draws ties in their own colour, its legend names
+    the class and the panel title gives the count."""
+    import OpenImageIO as oiio
+    from reference.harness import report
+
+    scene, golden, impl = loaded["ch15_tie_floor_edge"]
+    comp = compare_pass("gbuffer", options.resolve({}, "gbuffer"), impl, golden, flip=False, scene=scene)
+    imgs, scale = report.write_comparison_images(comp, tmp_path, scene.name, "gbuffer")
+    record = {"scene": scene.name, "pass": "gbuffer", "status": comp.status, "metrics": comp.metrics,
+              "gates": comp.gates, "params": {}, "overrides": {}, "images": imgs, "diff_scale": scale,
+              "message": "", "near_threshold": False, "nodeid": "n", "fixture": "f", "chapter": 15,
+              "timings": {}}
+    report.write_report(tmp_path, [record], [], {"timings": {}, "workers": 1, "finished": "now", "notes": []}, {})
+    html = (tmp_path / "scenes" / f"{scene.name}.html").read_text()
+    assert f"({comp.metrics['tie_pixels']} tie pixels excused)" in html and "tie (excused)" in html
+    png = oiio.ImageBuf(str(tmp_path / imgs["gbuffer_errors"])).get_pixels(oiio.UINT8)[..., :3].astype(int)
+    tie_rgb = np.round(np.array(images.GBUFFER_CLASSES[CLASS_TIE][1]) * 255).astype(int)
+    assert np.all(png == tie_rgb, axis=-1).sum() == comp.metrics["tie_pixels"] > 0
