@@ -14,6 +14,7 @@ the ``book`` pass (metrics with ties kept are stored as ``*_all``). ``tie_pixels
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -23,7 +24,7 @@ from reference.goldens import GBUFFER_LAYOUT
 
 from . import options
 from .options import NEAR_THRESHOLD_HEADROOM, Policy
-from .ties import Ties, find_ties
+from .ties import Ties, find_ties, subsample_ties
 
 GBUFFER_KEYS = tuple(GBUFFER_LAYOUT)        # contract E's keys, as the goldens store them
 
@@ -294,15 +295,18 @@ def pass_ties(pass_name: str, impl, golden, scene=None, ssaa: int = 1,
     """The ties a pass excuses (:func:`.ties.find_ties`; ``None`` without both G-buffers).
     The G-buffer parameters are the scene's ``[compare.gbuffer]`` ones. The book pass
     samples the pixel centre only for an odd ssaa N, so for an even N no centre tie can
-    change its colour and it excuses none."""
+    change its colour; with N > 1 it adds the sub-sample ties (:func:`.ties.subsample_ties`)."""
     gb_t, gb_r = getattr(impl, "gbuffer", None), getattr(golden, "gbuffer", None)
     if gb_t is None or gb_r is None:
         return None
-    if pass_name == "book" and ssaa % 2 == 0:
-        return Ties.none(np.shape(gb_r["object_id"]))
     if gbuffer_params is None:
         gbuffer_params = options.resolve(getattr(scene, "compare", None) or {}, "gbuffer").params
-    return find_ties(gb_t, gb_r, gbuffer_params, scene)
+    if pass_name != "book" or ssaa <= 1:
+        return find_ties(gb_t, gb_r, gbuffer_params, scene)
+    centre = (find_ties(gb_t, gb_r, gbuffer_params, scene) if ssaa % 2
+              else Ties.none(np.shape(gb_r["object_id"])))
+    sub = subsample_ties(gb_t, gb_r, gbuffer_params, scene, ssaa)
+    return dataclasses.replace(centre, subsample=sub)
 
 
 def compare_pass(pass_name: str, policy: Policy, impl, golden, *, ssaa: int = 1,

@@ -104,9 +104,9 @@ DEFAULT_PARAMS: dict[str, dict[str, Param]] = {
             "half an 8-bit step; a 2 % albedo change is >= 4e-3 on any albedo above 0.2"),
         "tie_edge_px": Param(
             1e-3, 0.0, 0.5, "pixels",
-            "an edge tie (reference/harness/ties.py) needs the pixel centre this close to the "
-            "nearer triangle's edge: twice the 4.5e-4 px by which Mitsuba's float32 pixel-centre "
-            "rays miss the exact centre; 0 turns edge ties off"),
+            "an edge, surface or subsample tie (reference/harness/ties.py) needs the pixel centre "
+            "(or sample) this close to a triangle's edge: twice the 4.5e-4 px by which Mitsuba's "
+            "float32 pixel-centre rays miss the exact centre; 0 turns them off"),
         "tie_texel": Param(
             1e-3, 0.0, 0.5, "texels",
             "a texel tie needs both renderers' texel coordinates this close to one texel edge "

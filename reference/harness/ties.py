@@ -17,6 +17,11 @@ an error. The definitions (all at the pixel centre, each needing an actual disag
              farther side is the background or a triangle that covers the centre (to within
              ``tie_edge_px``): on that edge the ray may hit the nearer triangle or pass it and
              meet what lies behind (a floor's edge against the background or a farther wall).
+``subsample`` (colour passes with NxN supersampling, N > 1, only): one of the pixel's
+             sub-samples (i + (k + 0.5)/N, j + (l + 0.5)/N) lies within ``tie_edge_px`` of an
+             edge of a triangle that either G-buffer shows at this pixel's centre or at one of
+             its 8 neighbours' centres (where those differ: pixels next to an edge); the book
+             colour is then an average in which one sample may fall on either side.
 ``texel``    the same object, a nearest-filtered texture, albedos that differ by more than
              ``albedo_tolerance``, and both renderers' texel coordinates (u W or v H) within
              ``tie_texel`` texels of one texel edge: floor() may land on either texel.
@@ -28,8 +33,9 @@ small: a depth-order error (the centre is inside the nearer triangle, not on its
 shifted silhouette (likewise), a wrong texel lookup (the uvs are not at a texel edge). The
 tolerances are set by float32 precision (reference/harness/options.py), so a tie is a
 measure-zero event of real geometry and stays a handful of pixels per scene. Telling one needs
-the scene (its camera, triangles and textures): without it nothing is a tie. Ties are not
-detected at sub-samples other than the pixel centre, nor on near-plane clip edges.
+the scene (its camera, triangles and textures): without it nothing is a tie. Sub-sample ties
+are looked for only on triangles visible at the pixel or its neighbours' centres, and no tie on
+near-plane clip edges.
 """
 from __future__ import annotations
 
@@ -39,19 +45,20 @@ import numpy as np
 
 from reference.frames import camera_frame, object_placement
 
-TIE_KINDS = ("surface", "edge", "texel")
+TIE_KINDS = ("surface", "edge", "texel", "subsample")
 
 
 @dataclass(frozen=True)
 class Ties:
-    """Boolean (H, W) masks of the three tie kinds (a pixel may be in several)."""
+    """Boolean (H, W) masks of the tie kinds (a pixel may be in several)."""
     surface: np.ndarray
     edge: np.ndarray
     texel: np.ndarray
+    subsample: np.ndarray
 
     @property
     def mask(self) -> np.ndarray:
-        return self.surface | self.edge | self.texel
+        return self.surface | self.edge | self.texel | self.subsample
 
     def counts(self) -> dict[str, int]:
         """``tie_pixels`` and ``tie_<kind>_pixels`` for the metrics."""
@@ -61,8 +68,7 @@ class Ties:
 
     @classmethod
     def none(cls, shape) -> "Ties":
-        z = np.zeros(shape, bool)
-        return cls(z, z.copy(), z.copy())
+        return cls(*(np.zeros(shape, bool) for _ in TIE_KINDS))
 
 
 def has_geometry(scene) -> bool:
@@ -100,14 +106,53 @@ def find_ties(test_gb: dict, ref_gb: dict, params: dict, scene=None) -> Ties:
     told = ids_differ if eps > 0 else np.zeros_like(ids_differ)
     surface = told & same_depth & on_t & on_r
     edge = told & ~same_depth & (((z_t < z_r) & on_t & covers_r) | ((z_r < z_t) & on_r & covers_t))
-    return Ties(surface, edge, _texel_ties(test_gb, ref_gb, params, scene))
+    return Ties(surface, edge, _texel_ties(test_gb, ref_gb, params, scene), np.zeros_like(surface))
 
 
-def edge_distances_px(scene, pixels: np.ndarray, objects: np.ndarray,
+def subsample_ties(test_gb: dict, ref_gb: dict, params: dict, scene, n: int) -> np.ndarray:
+    """The ``subsample`` ties of an NxN-supersampled colour pass (module docstring): pixels one
+    of whose n*n sub-samples lies within ``tie_edge_px`` of an edge of a triangle shown at the
+    centre of the pixel or of a neighbour by either G-buffer (``n`` <= 1 or no scene: none)."""
+    obj0 = np.asarray(test_gb["object_id"])
+    out = np.zeros(obj0.shape, bool)
+    eps = params["tie_edge_px"]
+    if n <= 1 or eps <= 0 or not has_geometry(scene):
+        return out
+    h, w = obj0.shape
+    slots = []                                  # (obj, tri) of every neighbour, both G-buffers
+    for gb in (test_gb, ref_gb):
+        o = np.pad(np.asarray(gb["object_id"]), 1, mode="edge")
+        t = np.pad(np.asarray(gb["triangle_id"]), 1, mode="edge")
+        slots += [(o[dy:dy + h, dx:dx + w], t[dy:dy + h, dx:dx + w]) for dy in range(3) for dx in range(3)]
+    near_edge = np.zeros_like(out)
+    for o, t in slots[1:]:
+        near_edge |= (o != slots[0][0]) | (t != slots[0][1])
+    offs = (np.arange(n) + 0.5) / n
+    sx, sy = (a.ravel() for a in np.meshgrid(offs, offs))
+    for o, t in slots:
+        pick = near_edge & ~out & (o > 0) & (o <= len(scene.objects)) & (t >= 0)
+        rows, cols = np.nonzero(pick)
+        objects, triangles = o[rows, cols] - 1, t[rows, cols]
+        valid = np.array([triangles[k] < len(scene.objects[ob].indices) for k, ob in enumerate(objects)],
+                         bool)
+        rows, cols, objects, triangles = rows[valid], cols[valid], objects[valid], triangles[valid]
+        if rows.size == 0:
+            continue
+        points = np.stack([(cols[:, None] + sx).ravel(), (rows[:, None] + sy).ravel()], 1)
+        d = edge_distances_px(scene, points, np.repeat(objects, n * n), np.repeat(triangles, n * n))
+        # on an edge line and inside (to eps) the other two: on the triangle's boundary
+        on = (np.abs(d) <= eps) & np.all(d >= -eps, axis=1, keepdims=True)
+        hit = on.any(axis=1).reshape(-1, n * n).any(axis=1)
+        out[rows[hit], cols[hit]] = True
+    return out
+
+
+def edge_distances_px(scene, points: np.ndarray, objects: np.ndarray,
                       triangles: np.ndarray) -> np.ndarray:
-    """Signed distances in pixels (positive inside) from the pixel centres ``pixels`` (N, 2)
-    = (row, column) to the three edges of triangle ``triangles[k]`` of object ``objects[k]``
-    (0-based fixture order), shape (N, 3).
+    """Signed distances in pixels (positive inside) from the image points ``points`` (N, 2)
+    = (x, y) in pixels (pixel (i, j) spans [i, i + 1) x [j, j + 1), its centre is
+    (i + 0.5, j + 0.5)) to the three edges of triangle ``triangles[k]`` of object
+    ``objects[k]`` (0-based fixture order), shape (N, 3).
 
     Edge a->b bounds the cone of rays from the eye through the triangle by the plane through
     the eye, a and b (normal n = (a - eye) x (b - eye), oriented toward the third vertex). Along
@@ -117,17 +162,16 @@ def edge_distances_px(scene, pixels: np.ndarray, objects: np.ndarray,
     cam = camera_frame(scene.camera)
     w, h = scene.image.width, scene.image.height
     zx, zy = cam.zooms(w, h)
-    x = pixels[:, 1] + 0.5
-    y = pixels[:, 0] + 0.5
+    x, y = points[:, 0], points[:, 1]
     d = (cam.forward + np.outer((2 * x / w - 1) / zx, cam.right)
          + np.outer((1 - 2 * y / h) / zy, cam.up))
-    verts = np.empty((len(pixels), 3, 3))
+    verts = np.empty((len(points), 3, 3))
     for k in np.unique(objects):
         sel = objects == k
         obj = scene.objects[k]
         tri = np.asarray(obj.indices)[triangles[sel]]
         verts[sel] = object_placement(obj).points(np.asarray(obj.positions)[tri]) - cam.eye
-    out = np.empty((len(pixels), 3))
+    out = np.empty((len(points), 3))
     for e in range(3):
         a, b, c = verts[:, e], verts[:, (e + 1) % 3], verts[:, (e + 2) % 3]
         n = np.cross(a, b)
@@ -150,7 +194,8 @@ def _boundary_distance(candidates, obj, tri, scene) -> np.ndarray:
     valid = np.array([triangles[k] < len(scene.objects[o].indices) for k, o in enumerate(objects)])
     rows, cols, objects, triangles = rows[valid], cols[valid], objects[valid], triangles[valid]
     if rows.size:
-        out[rows, cols] = edge_distances_px(scene, np.stack([rows, cols], 1), objects, triangles).min(axis=1)
+        centres = np.stack([cols + 0.5, rows + 0.5], 1)
+        out[rows, cols] = edge_distances_px(scene, centres, objects, triangles).min(axis=1)
     return out
 
 

@@ -21,7 +21,7 @@ from impl.render import render  # noqa: E402
 from impl.scene import list_fixtures, load_scene  # noqa: E402
 from reference.goldens import read_golden  # noqa: E402
 from reference.harness import options  # noqa: E402
-from reference.harness.compare import _angle_deg, pass_ties  # noqa: E402
+from reference.harness.compare import _angle_deg, pass_ties, stable_mask  # noqa: E402
 from reference.harness.plugin import stale_reason  # noqa: E402
 
 COLUMNS = ("id_mismatch", "depth_bad", "normal_bad", "uv_bad", "albedo_bad",
@@ -44,7 +44,7 @@ def census(scene, golden, impl) -> dict[str, int]:
     out.update({k: int((tie & same_obj & v).sum()) for k, v in bad.items()})
     btie = pass_ties("book", impl, golden, scene, scene.image.ssaa).mask
     err = np.max(np.abs(np.asarray(impl.color, np.float64) - golden.book), axis=-1)
-    old_stable = (t["object_id"] == r["object_id"]) & (t["triangle_id"] == r["triangle_id"])
+    old_stable = stable_mask(t, r, scene.image.ssaa)          # the stable mask without ties
     out["book max_abs_error_stable"] = int((btie & old_stable & (err > 0)).sum())
     out["book over_tolerance"] = int((btie & (err > bp["tolerance"])).sum())
     out["book mean/ssim"] = int((btie & (err > 0)).sum())

@@ -121,6 +121,8 @@ CASES = {
         "camera shift 1 px": ("gbuffer", "book"), "albedo +2 %": ("gbuffer", "book"),
         "missing light": ("book",), "mirrored handedness": ("gbuffer", "book")},
     "ch15_tie_floor_edge": {"albedo +2 %": ("gbuffer", "book"), "missing light": ("book",)},
+    "ch15_tie_ssaa_edge": {"albedo +2 %": ("gbuffer", "book"), "missing light": ("book",)},
+    "ch15_ssaa": {"camera shift 1 px": ("gbuffer", "book"), "albedo +2 %": ("gbuffer", "book")},
     "ch15_tie_texel_edge": {
         "camera shift 1 px": ("gbuffer", "book"), "flipped v": ("gbuffer", "book"),
         "albedo +2 %": ("gbuffer", "book")},

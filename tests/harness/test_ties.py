@@ -18,7 +18,7 @@ from reference.goldens import read_golden
 from reference.harness import images, options
 from reference.harness.compare import CLASS_TIE, compare_pass, gbuffer_metrics
 from reference.harness.plugin import stale_reason
-from reference.harness.ties import edge_distances_px, find_ties
+from reference.harness.ties import edge_distances_px, find_ties, subsample_ties
 
 TIE_FIXTURES = {
     # fixture: (tie kind the fixture is about, gates that fail without the tie rule)
@@ -29,6 +29,8 @@ TIE_FIXTURES = {
     "ch15_tie_texel_edge": ("texel", {"gbuffer": {"albedo_bad_fraction"},
                                       "book": {"max_abs_error_stable", "mean_abs_error",
                                                "over_tolerance_fraction", "ssim"}}),
+    "ch15_tie_ssaa_edge": ("subsample", {"gbuffer": set(),
+                                         "book": {"mean_abs_error", "over_tolerance_fraction", "ssim"}}),
 }
 GPARAMS = options.resolve({}, "gbuffer").params
 
@@ -68,7 +70,7 @@ def test_edge_distance_is_in_pixels_and_signed():
     32 lie 0.5 px outside and inside; the edge from (0, 1, 2) to (1, 0, 2) (x + y = 1 at z = 2,
     the image line (px - 32) - (32 - py) = 16) is |.| / sqrt(2) px away."""
     scene = flat_scene()
-    pix = np.array([[32, 31], [32, 32], [20, 40]])
+    pix = np.array([[31.5, 32.5], [32.5, 32.5], [40.5, 20.5]])          # (x, y) pixel centres
     d = edge_distances_px(scene, pix, np.zeros(3, int), np.zeros(3, int))
     assert d[0, 0] == pytest.approx(-0.5, abs=1e-12) and d[1, 0] == pytest.approx(0.5, abs=1e-12)
     # pixel (row 20, col 40): centre (40.5, 20.5), line x' + y' = 16 with x' = px - 32, y' = 32 - py
@@ -81,7 +83,7 @@ def test_edge_distance_is_in_pixels_and_signed():
 def synthetic(scene, h=64, w=64):
     """Two G-buffers of 'the triangle at depth 2' where it covers the pixel centre."""
     rows, cols = np.mgrid[0:h, 0:w]
-    d = edge_distances_px(scene, np.stack([rows.ravel(), cols.ravel()], 1),
+    d = edge_distances_px(scene, np.stack([cols.ravel() + 0.5, rows.ravel() + 0.5], 1),
                           np.zeros(h * w, int), np.zeros(h * w, int)).min(1).reshape(h, w)
     cover = d > 0
     gb = {"depth": np.where(cover, 2.0, np.inf).astype(np.float32),
@@ -114,6 +116,19 @@ def test_edge_ties_need_the_centre_on_the_edge():
     assert ties.edge[on_edge].all() and ties.mask.sum() == on_edge.sum()
     assert not find_ties(test, ref, {**GPARAMS, "tie_edge_px": 0.0}, shifted).mask.any()
     assert not find_ties(test, ref, GPARAMS, None).mask.any()      # no scene: no ties at all
+
+
+def test_subsample_ties_need_a_sample_on_the_edge():
+    """An edge at x = 32.25 px (x = 1/128 at z = 1): the 2x2 samples of column 32 sit at 32.25
+    and 32.75, so one is on the edge; those of column 31 are 0.5 px away; with 3x3 samples
+    (32 + 1/6, 1/2, 5/6) none is on it; without supersampling there is nothing to tell."""
+    scene = flat_scene(vertices=((1 / 128, -1, 1), (1 / 128, 1, 1), (1, 0, 1)))
+    ref, test, _ = synthetic(scene)
+    mid = np.s_[16:48, 16:48]    # far from the slanted edges (which pass near a sample by chance)
+    two = subsample_ties(test, ref, GPARAMS, scene, 2)[mid]
+    assert two[:, 32 - 16].all() and two.sum() == two.shape[0]
+    assert not subsample_ties(test, ref, GPARAMS, scene, 3)[mid].any()
+    assert not subsample_ties(test, ref, GPARAMS, scene, 1).any()
 
 
 def test_equal_depths_alone_are_no_tie(loaded):
@@ -153,10 +168,12 @@ def test_tie_fixture_passes_only_by_its_ties(loaded, name):
         policy = options.resolve(scene.compare, p)
         with_ties = compare_pass(p, policy, impl, golden, ssaa=scene.image.ssaa, flip=False, scene=scene)
         assert with_ties.status == "pass", (name, p, with_ties.failure_lines())
-        assert with_ties.metrics["tie_pixels"] > 0
+        assert (with_ties.metrics["tie_pixels"] > 0) == bool(fail_without[p])
         without = compare_pass(p, policy, impl, golden, ssaa=scene.image.ssaa, flip=False)
         assert without.metrics["tie_pixels"] == 0
         assert fail_without[p] <= failing(without), (name, p, without.failure_lines())
+    if kind == "subsample":         # G-buffer centres are 0.25 px off the edge: no G-buffer tie
+        return
     gb = compare_pass("gbuffer", options.resolve({}, "gbuffer"), impl, golden, flip=False, scene=scene)
     assert gb.metrics[f"tie_{kind}_pixels"] > 0
     classes = gb.maps["gbuffer_errors"]
