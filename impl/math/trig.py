@@ -1,4 +1,4 @@
-"""Appendix A (math review): angle units, the six trigonometric functions, the special-angle
+"""Appendix A (math review): sigma notation (A.1), angle units, the six trigonometric functions, the special-angle
 table, the sum and double-angle identities and the laws of sines and cosines.
 
 A.2: 360 deg = 2 pi rad, so 1 rad = 180/pi deg ~ 57.29578 deg and 1 deg = pi/180 rad
@@ -17,7 +17,7 @@ import numpy as np
 
 from ._arrays import as_float
 
-__all__ = ["DEG_PER_RAD", "RAD_PER_DEG", "deg_to_rad", "rad_to_deg", "TrigRatios", "ratios",
+__all__ = ["summation", "DEG_PER_RAD", "RAD_PER_DEG", "deg_to_rad", "rad_to_deg", "TrigRatios", "ratios",
            "right_triangle_ratios", "unit_circle_point", "trig_of_degrees", "SPECIAL_ANGLES_DEG",
            "special_angle_table", "sin_of_sum", "cos_of_sum", "tan_of_sum", "sin_double",
            "cos_double", "tan_double", "law_of_cosines_side", "law_of_cosines_angle",
@@ -28,6 +28,19 @@ RAD_PER_DEG = math.pi / 180.0     # A.2: 1 deg ~ 0.01745329 rad
 
 # the angles of the special-angle table (A.3), degrees
 SPECIAL_ANGLES_DEG = (0, 30, 45, 60, 90, 120, 135, 150, 180, 210, 225, 240, 270, 300, 315, 330, 360)
+
+
+def summation(a, first: int = 1, last: int | None = None):
+    """A.1: sum_{i=first}^{last} a_i with the book's 1-based index i, for a sequence ``a`` (a_1 is
+    a[0]) or a function of i. ``last`` defaults to len(a); an empty range (last < first) sums to 0."""
+    if callable(a):
+        if last is None:
+            raise ValueError("summation: give last when a is a function of the index")
+        return sum(a(i) for i in range(first, last + 1))
+    last = len(a) if last is None else last
+    if first < 1 or last > len(a):
+        raise ValueError(f"summation: indices run 1..{len(a)} (1-based, A.1), got {first}..{last}")
+    return sum(a[i - 1] for i in range(first, last + 1))
 
 
 def deg_to_rad(deg):

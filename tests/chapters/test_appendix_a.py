@@ -1,4 +1,4 @@
-"""Appendix A (math review): degree/radian conversion, the six trigonometric functions, the
+"""Appendix A (math review): sigma notation, degree/radian conversion, the six trigonometric functions, the
 special-angle table (every entry, with the printed errata), the identities of A.4 and the laws of
 sines and cosines. Tolerances: 1e-12 on values computed in float64 from exact forms (a few ulp of
 the largest entry, 2); the book's 4- and 7-digit decimals are compared at half their last digit."""
@@ -39,6 +39,15 @@ FUNCTIONS = ("cos", "sin", "tan", "sec", "csc", "cot")
 PRINTED_ERRATA = {(30, "rad"): 0.5263, (90, "rad"): 1.5707, (210, "cot"): -R3, (225, "cot"): -1.0,
                   (240, "cot"): -R3 / 3}
 MISSING = {(330, "cot")}     # the printed table leaves cot 330 deg empty
+
+
+def test_summation_a_1():
+    a = [3, 1, 4, 1, 5, 9]
+    assert trig.summation(a) == 23                              # a1 + ... + a6
+    assert trig.summation(a, 2, 4) == 6 and trig.summation(a, 4, 3) == 0
+    assert trig.summation(lambda i: i * i, 1, 10) == 385
+    with pytest.raises(ValueError, match="1-based"):
+        trig.summation(a, 0, 6)
 
 
 def test_degree_radian_conversion_and_its_erratum():
