@@ -14,6 +14,7 @@ from impl.mesh.io import MeshFileError, read_mesh
 from impl.mesh.normals import vertex_normals
 from impl.mesh.strips import fan_to_triangles, strip_to_triangles
 from impl.mesh.trimesh import TriMesh
+from impl.mesh.uv_projection import UV_PROJECTIONS, project_uvs
 from impl.mesh.weld import weld
 
 from .files import resolve_inside
@@ -30,7 +31,7 @@ MESH_KINDS = GENERATOR_NAMES + ("file",) + INLINE_KINDS
 
 OBJECT_KEYS = {"name", "group", "mesh", "params", "file", "vertices", "indices", "uvs",
                "vertex_normals", "normals", "weld", "position", "orientation", "quaternion",
-               "scale", "shading", "cull", "array", "material"}
+               "scale", "shading", "cull", "array", "material", "uv_projection"}
 MATERIAL_KEYS = {"diffuse", "specular", "shininess", "texture", "texture_filter", "texture_wrap",
                  "opacity", "alpha_cutoff", "pattern"}
 PATTERN_KEYS = {"type", "triangle"}
@@ -184,6 +185,10 @@ def build_mesh(ctx: Context, key: str, t: dict, kind: str):
         normals = None
     elif mode in ("average", "angle"):
         normals = vertex_normals(positions, indices, weighting=mode)
+    if "uv_projection" in t:      # 15.6: uvs by projection, seams duplicated (impl.mesh.uv_projection)
+        method = ck.choice(f"{key}.uv_projection", t["uv_projection"], UV_PROJECTIONS)
+        projected = project_uvs(TriMesh(positions, indices, normals, uvs), method)
+        positions, indices, normals, uvs = projected.positions, projected.indices, projected.normals, projected.uvs
     as_array = lambda a, dt: None if a is None else np.ascontiguousarray(a, dtype=dt)  # noqa: E731
     return (as_array(positions, np.float64), as_array(indices, np.int32),
             as_array(normals, np.float64), as_array(uvs, np.float64))
