@@ -13,6 +13,8 @@ from pathlib import Path
 
 
 def _parser() -> argparse.ArgumentParser:
+    from impl.scene.limits import MAX_SSAA
+
     parser = argparse.ArgumentParser(prog="python -m impl", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     r = sub.add_parser("render", help="render a scene fixture with impl.render")
@@ -20,7 +22,8 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("-o", "--output", type=Path, required=True, help="output image: .png (8-bit) or .exr (float)")
     r.add_argument("--pass", dest="pass_name", default="color",
                    choices=("color", "depth", "normal", "uv", "id"), help="what to write (default color)")
-    r.add_argument("--ssaa", type=int, default=None, help="N for NxN supersampling (1..8; default: the fixture's)")
+    r.add_argument("--ssaa", type=int, default=None,
+                   help=f"N for NxN supersampling (1..{MAX_SSAA}; default: the fixture's)")
     return parser
 
 
@@ -34,14 +37,15 @@ def main(argv=None) -> int:
     from impl.optional import MissingDependency
     from impl.render import render, write_image
     from impl.scene import load_scene
+    from impl.scene.limits import MAX_SSAA
 
     if args.output.suffix.lower() not in (".png", ".exr"):
         return _fail(f"output {str(args.output)!r}: expected a file ending in .png or .exr; "
                      f"pass e.g. -o out.png")
     if not args.output.parent.exists():
         return _fail(f"output folder {str(args.output.parent)!r} does not exist; create it first")
-    if args.ssaa is not None and not 1 <= args.ssaa <= 8:
-        return _fail(f"--ssaa: expected an integer in 1..8, got {args.ssaa}; pass e.g. --ssaa 4")
+    if args.ssaa is not None and not 1 <= args.ssaa <= MAX_SSAA:
+        return _fail(f"--ssaa: expected an integer in 1..{MAX_SSAA}, got {args.ssaa}; pass e.g. --ssaa 4")
     if not args.scene.is_file():
         return _fail(f"scene {str(args.scene)!r}: no such file; pass a fixture such as "
                      f"tests/scenes/ch15_sphere_lit.toml")

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .compare import validate as validate_compare
 from .errors import SceneError
 from .files import file_problem
 from .limits import FIXTURE_BYTES, MAX_NESTING
@@ -22,6 +23,7 @@ from .schema import Checker
 from .sections import (parse_ambient, parse_camera, parse_fog, parse_header, parse_image,
                        parse_light, parse_lighting, parse_pbr)
 from .textures import BUILTIN_VERSION
+from .visibility import check_rooms, parse_visibility
 
 TOP_LEVEL_KEYS = {"scene", "image", "camera", "ambient", "lighting", "fog", "objects", "lights",
                   "pbr", "compare", "visibility"}
@@ -49,7 +51,10 @@ def load_scene(path: str | Path, root: str | Path | None = None) -> Scene:
                                                   'Add [[objects]] with mesh = "sphere".'))
     if not entries:
         ck.fail("objects", "at least one [[objects]] table", entries, 'Add [[objects]] with mesh = "sphere".')
-    objects = parse_objects(ctx, entries)
+    compare = doc.get("compare", {})
+    validate_compare(compare, "pbr" in doc, str(path))
+    visibility = copy.deepcopy(parse_visibility(ck, doc.get("visibility", {})))
+    objects = parse_objects(ctx, entries)                # the expensive part: tables checked first
     lights = [parse_light(ck, f"lights[{k}]", t)
               for k, t in enumerate(ck.table_list("lights", doc.get("lights", [])))]
     scene = Scene(
@@ -60,10 +65,11 @@ def load_scene(path: str | Path, root: str | Path | None = None) -> Scene:
         fog=parse_fog(ck, doc["fog"]) if "fog" in doc else None,
         lighting=parse_lighting(ck, doc.get("lighting", {})),
         pbr=parse_pbr(ck, doc["pbr"]) if "pbr" in doc else None,
-        compare=free_table(ck, "compare", doc.get("compare", {})),
-        visibility=free_table(ck, "visibility", doc.get("visibility", {})),
+        compare=copy.deepcopy(compare),
+        visibility=visibility,
         files=tuple(ctx.files),
     )
+    check_rooms(ck, scene.visibility, [o.group for o in scene.objects])
     if scene.pbr is not None:
         check_pbr(ck, scene)
     return scene
@@ -106,13 +112,6 @@ def check_nesting(path: Path, doc: dict) -> None:
             if isinstance(child, (dict, list)):
                 child_key = f"{key}[{name}]" if isinstance(name, int) else f"{key}.{name}".lstrip(".")
                 stack.append((child, child_key, depth + 1))
-
-
-def free_table(ck: Checker, key: str, value) -> dict:
-    """A table passed through unchecked (its reader validates it): a deep copy."""
-    if not isinstance(value, dict):
-        ck.fail(key, "a table", value, f"Write it as [{key}] with key = value lines.")
-    return copy.deepcopy(value)
 
 
 def fixture_hash(data: bytes, ctx: Context) -> str:

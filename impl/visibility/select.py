@@ -1,7 +1,9 @@
 """``select_objects(scene)``: the objects a frame must submit, by the fixture's ``[visibility]``.
 
 ``[visibility]`` keys (all optional except ``method``; ``select_objects(scene, **overrides)``
-overrides them):
+overrides them). Their defaults and checks are defined once, in
+:data:`impl.scene.visibility.METHODS` (the loader validates the fixture's table with it);
+:data:`METHODS` here adds each method's builder and query:
 
 =============  =============================================================================
 method         "frustum" | "grid" | "quadtree" | "octree" | "bsp" | "pvs" | "portals"
@@ -32,15 +34,17 @@ per objects tuple: ``structure_cached``), ``query_s``, ``time_s``.
 """
 from __future__ import annotations
 
-import difflib
 import time
 from collections import OrderedDict
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 
 from impl.geometry import aabb_bounding_sphere
 from impl.render.transform import object_rotations
+from impl.scene.schema import Checker
+from impl.scene.visibility import METHODS as METHOD_SPECS, check_rooms, parse_visibility, resolved
 
 from .bounds import object_boxes, world_vertices
 from .frustum import boxes_visible, frustum_corners, spheres_visible
@@ -52,23 +56,15 @@ from .pvs import compute_pvs
 from .quadtree import Quadtree
 from .view import view_from_camera
 
-__all__ = ["Selection", "select_objects", "METHOD_KEYS"]
+__all__ = ["Selection", "select_objects", "METHODS", "METHOD_KEYS"]
 
-_COMMON = {"method", "exact_clipping"}
-METHOD_KEYS = {
-    "frustum": _COMMON | {"volume"},
-    "grid": _COMMON | {"cell_size", "axes", "ring"},
-    "quadtree": _COMMON | {"subdivision", "max_depth", "max_objects", "min_size", "looseness"},
-    "octree": _COMMON | {"subdivision", "max_depth", "max_objects", "min_size", "looseness"},
-    "bsp": _COMMON | {"normals", "max_objects", "max_depth", "w_split", "w_balance"},
-    "pvs": _COMMON | {"viewpoints", "resolution"},
-    "portals": _COMMON | {"portals", "viewer_room"},
-}
+MAX_GRID_CELLS = 1 << 24         # a cell_size so small that the grid would need more cells is refused
 
 # Structures are built once per objects tuple (scenes that differ only in the camera share it)
 # and method keys: {key: (objects, built)}; the objects are kept so their id stays unique.
 _BUILT: OrderedDict = OrderedDict()
 _BUILT_SIZE = 8
+QUERY_KEYS = ("exact_clipping", "volume", "viewer_room")   # keys that do not change the structure
 
 
 @dataclass(frozen=True)
@@ -77,75 +73,159 @@ class Selection:
     stats: dict
 
 
-def _check(params: dict) -> str:
-    method = params.get("method")
-    if method not in METHOD_KEYS:
-        raise ValueError(f"[visibility] method: expected one of {sorted(METHOD_KEYS)}, got "
-                         f"{method!r}. Set method to one of them.")
-    for key in params:
-        if key not in METHOD_KEYS[method]:
-            near = difflib.get_close_matches(key, sorted(METHOD_KEYS[method]), n=1)
-            hint = f" Did you mean {near[0]!r}?" if near else ""
-            raise ValueError(f"[visibility] {key}: expected a key of method {method!r} "
-                             f"({sorted(METHOD_KEYS[method])}), got {key!r}.{hint}")
-    return method
+@dataclass
+class Frame:
+    """What a method's query sees: the scene, its resolved keys, the built structure, the view."""
+    scene: object
+    params: dict
+    built: dict
+    view: object
+    stats: dict = field(default_factory=dict)
+
+    @property
+    def everyone(self) -> np.ndarray:
+        return np.arange(len(self.scene.objects))
+
+    def frustum_only(self, candidates) -> np.ndarray:
+        """The candidates whose boxes the frustum keeps (16.1), counted in ``objects_tested``."""
+        candidates = np.asarray(candidates, int)
+        self.stats["objects_tested"] = self.stats.get("objects_tested", 0) + len(candidates)
+        box_min, box_max = self.built["box_min"], self.built["box_max"]
+        return candidates[boxes_visible(self.view, box_min[candidates], box_max[candidates],
+                                        self.params["exact_clipping"])]
 
 
-def _build(scene, method: str, params: dict) -> dict:
-    """The method's structure over the scene's objects (independent of the camera)."""
-    box_min, box_max = object_boxes(scene.objects)
-    built = {"box_min": box_min, "box_max": box_max}
-    if method == "grid":
-        axes = {"xz": (0, 2), "xyz": (0, 1, 2)}.get(params.get("axes", "xz"))
-        if axes is None:
-            raise ValueError(f"[visibility] axes: expected 'xz' or 'xyz', got {params['axes']!r}")
-        valid = np.all(box_min <= box_max, 1)
-        extent = (box_max - box_min)[valid][:, axes]
-        default = 2.0 * float(np.median(extent.max(axis=1))) if len(extent) else 1.0
-        cell = float(params.get("cell_size", default))
-        built["grid"] = Grid(box_min, box_max, max(cell, 1e-9), axes=axes)
-    elif method in ("quadtree", "octree"):
-        subdivision = params.get("subdivision", "adaptive")
-        if subdivision not in ("adaptive", "fixed"):
-            raise ValueError(f"[visibility] subdivision: expected 'adaptive' or 'fixed', got "
-                             f"{subdivision!r}")
-        tree_cls = Quadtree if method == "quadtree" else Octree
-        built["tree"] = tree_cls(
-            box_min, box_max, max_depth=int(params.get("max_depth", 5)),
-            max_objects=None if subdivision == "fixed" else int(params.get("max_objects", 8)),
-            min_size=float(params.get("min_size", 0.0)), looseness=float(params.get("looseness", 1.0)))
-    elif method == "bsp":
-        normals = params.get("normals", "axes")
-        if normals not in ("axes", "boxes"):
-            raise ValueError(f"[visibility] normals: expected 'axes' or 'boxes', got {normals!r}")
-        rotations = object_rotations(scene.objects)
-        built["bsp"] = ObjectBSP([world_vertices(o, r) for o, r in zip(scene.objects, rotations)],
-                                 frames=list(rotations) if normals == "boxes" else None,
-                                 max_objects=int(params.get("max_objects", 2)),
-                                 max_depth=int(params.get("max_depth", 16)),
-                                 w_split=float(params.get("w_split", 3.0)),
-                                 w_balance=float(params.get("w_balance", 1.0)))
-    elif method == "pvs":
-        built["pvs"] = compute_pvs(scene, params.get("viewpoints", {}), int(params.get("resolution", 64)))
-        built["graph"] = PortalGraph([o.group for o in scene.objects], box_min, box_max, [])
-    elif method == "portals":
-        portals = [Portal(rooms=tuple(p["rooms"]), vertices=np.asarray(p["vertices"], float),
-                          open=bool(p.get("open", True)), name=str(p.get("name", "")))
-                   for p in params.get("portals", [])]
-        built["graph"] = PortalGraph([o.group for o in scene.objects], box_min, box_max, portals)
-    return built
+# -- the methods: build (camera-independent, memoised) and query (per frame) -------------------------
+
+def _no_structure(scene, p, box_min, box_max) -> dict:
+    return {}
 
 
-def _built(scene, method: str, params: dict) -> tuple[dict, bool]:
-    """:func:`_build`, memoised per objects tuple and build keys (LRU of 8)."""
-    build_keys = sorted((k, repr(v)) for k, v in params.items() if k not in ("exact_clipping", "volume", "viewer_room"))
+def _frustum(f: Frame):
+    if f.params["volume"] == "box":
+        return f.frustum_only(f.everyone)
+    box_min, box_max = f.built["box_min"], f.built["box_max"]
+    valid = np.all(box_min <= box_max, 1)                    # empty boxes: a point sphere at 0
+    centers, radii = aabb_bounding_sphere(np.where(valid[:, None], box_min, 0.0),
+                                          np.where(valid[:, None], box_max, 0.0))   # 12.4.3
+    f.stats["objects_tested"] = len(f.everyone)
+    return f.everyone[spheres_visible(f.view, centers, radii) & valid]
+
+
+def _build_grid(scene, p, box_min, box_max) -> dict:
+    axes = {"xz": (0, 2), "xyz": (0, 1, 2)}[p["axes"]]
+    valid = np.all(box_min <= box_max, 1)
+    extent = (box_max - box_min)[valid][:, axes]
+    cell = p["cell_size"]
+    if cell is None:
+        cell = 2.0 * float(np.median(extent.max(axis=1))) if len(extent) else 1.0
+    centers = ((box_min + box_max) / 2.0)[valid][:, axes]
+    span = np.ptp(centers, axis=0) if len(centers) else np.zeros(len(axes))
+    cells = float(np.prod(np.floor(span / max(cell, 1e-300)) + 1))
+    if cells > MAX_GRID_CELLS:
+        raise ValueError(f"{scene.path}: visibility.cell_size: expected a cell edge giving at most "
+                         f"{MAX_GRID_CELLS} cells, got {cell:g} ({cells:.3g} cells over the objects' "
+                         f"extent {span.round(6).tolist()}). Use a larger cell_size.")
+    return {"grid": Grid(box_min, box_max, max(cell, 1e-9), axes=axes)}
+
+
+def _grid(f: Frame):
+    grid = f.built["grid"]
+    corners = frustum_corners(f.view)
+    query = grid.query(corners.min(0), corners.max(0), ring=int(f.params["ring"]))
+    f.stats.update(cells_visited=query.cells_visited, cells_total=grid.cell_count)
+    return f.frustum_only(query.objects)
+
+
+def _tree_builder(tree_cls):
+    def build(scene, p, box_min, box_max) -> dict:
+        return {"tree": tree_cls(box_min, box_max, max_depth=int(p["max_depth"]),
+                                 max_objects=None if p["subdivision"] == "fixed" else int(p["max_objects"]),
+                                 min_size=float(p["min_size"]), looseness=float(p["looseness"]))}
+    return build
+
+
+def _tree(f: Frame):
+    tree = f.built["tree"]
+    query = tree.frustum_query(f.view, f.params["exact_clipping"])
+    f.stats.update(nodes_visited=query.nodes_visited, nodes_total=tree.node_count,
+                   objects_tested=query.objects_tested)
+    return query.objects
+
+
+def _build_bsp(scene, p, box_min, box_max) -> dict:
+    rotations = object_rotations(scene.objects)
+    return {"bsp": ObjectBSP([world_vertices(o, r) for o, r in zip(scene.objects, rotations)],
+                             frames=list(rotations) if p["normals"] == "boxes" else None,
+                             max_objects=int(p["max_objects"]), max_depth=int(p["max_depth"]),
+                             w_split=float(p["w_split"]), w_balance=float(p["w_balance"]))}
+
+
+def _bsp(f: Frame):
+    chosen, visited = f.built["bsp"].frustum_query(f.view, f.params["exact_clipping"])
+    f.stats.update(nodes_visited=visited, nodes_total=f.built["bsp"].node_count)
+    return chosen
+
+
+def _build_pvs(scene, p, box_min, box_max) -> dict:
+    return {"pvs": compute_pvs(scene, p["viewpoints"], int(p["resolution"])),
+            "graph": PortalGraph([o.group for o in scene.objects], box_min, box_max, [])}
+
+
+def _pvs(f: Frame):
+    pvs, cell = f.built["pvs"], f.built["graph"].room_at(f.view.eye)
+    f.stats["cell"] = cell
+    if cell not in pvs:                                   # no PVS for this cell: frustum only
+        return f.frustum_only(f.everyone)
+    loose = [k for k, o in enumerate(f.scene.objects) if not o.group]
+    return f.frustum_only(np.union1d(pvs[cell], loose))
+
+
+def _build_portals(scene, p, box_min, box_max) -> dict:
+    portals = [Portal(rooms=tuple(q["rooms"]), vertices=np.asarray(q["vertices"], float),
+                      open=bool(q.get("open", True)), name=str(q.get("name", ""))) for q in p["portals"]]
+    return {"graph": PortalGraph([o.group for o in scene.objects], box_min, box_max, portals)}
+
+
+def _portals(f: Frame):
+    graph = f.built["graph"]
+    result = graph.traverse(f.view, f.params["viewer_room"])
+    f.stats.update(viewer_room=result.viewer_room, rooms_rendered=result.rendered,
+                   rooms_considered=[r for r in result.considered if r not in result.rendered],
+                   rooms_untouched=[r for r in graph.rooms
+                                    if r not in result.rendered and r not in result.considered],
+                   portals_tested=result.portals_tested, closed_portals=result.closed_skipped,
+                   portal_rects={r: [(q.x0, q.y0, q.x1, q.y1) for q in rs] for r, rs in result.rects.items()})
+    return result.objects
+
+
+@dataclass(frozen=True)
+class Method:
+    """One culling method: its keys (with defaults and checks, ``impl.scene.visibility``), the
+    builder of its camera-independent structure and the per-frame query."""
+    keys: dict
+    build: Callable
+    query: Callable
+
+
+_BUILDERS = {"frustum": (_no_structure, _frustum), "grid": (_build_grid, _grid),
+             "quadtree": (_tree_builder(Quadtree), _tree), "octree": (_tree_builder(Octree), _tree),
+             "bsp": (_build_bsp, _bsp), "pvs": (_build_pvs, _pvs), "portals": (_build_portals, _portals)}
+METHODS = {name: Method(METHOD_SPECS[name], *_BUILDERS[name]) for name in METHOD_SPECS}
+METHOD_KEYS = {name: {"method", *m.keys} for name, m in METHODS.items()}
+
+
+def _built(scene, method: str, given: dict, params: dict) -> tuple[dict, bool]:
+    """The method's structure, memoised per objects tuple and the given build keys (LRU of 8)."""
+    build_keys = sorted((k, repr(v)) for k, v in given.items() if k not in QUERY_KEYS)
     key = (id(scene.objects), method, tuple(build_keys),
            (scene.camera.near, scene.camera.far, scene.image.background.tobytes()) if method == "pvs" else None)
     hit = _BUILT.get(key)
     if hit is not None and hit[0] is scene.objects:
         _BUILT.move_to_end(key)
         return hit[1], True
-    built = _build(scene, method, params)
+    box_min, box_max = object_boxes(scene.objects)
+    built = {"box_min": box_min, "box_max": box_max, **METHODS[method].build(scene, params, box_min, box_max)}
     _BUILT[key] = (scene.objects, built)
     while len(_BUILT) > _BUILT_SIZE:
         _BUILT.popitem(last=False)
@@ -153,73 +233,26 @@ def _built(scene, method: str, params: dict) -> tuple[dict, bool]:
 
 
 def select_objects(scene, **overrides) -> Selection:
-    """Potentially visible objects of ``scene`` from its camera (see the module docstring)."""
-    params = {**scene.visibility, **overrides}
-    method = _check(params)
-    exact = bool(params.get("exact_clipping", False))
+    """Potentially visible objects of ``scene`` from its camera (see the module docstring).
+    ``overrides`` are checked like the fixture's table (a SceneError naming the key)."""
+    given = {**scene.visibility, **overrides}
+    ck = Checker(scene.path)
+    parse_visibility(ck, given)
+    if not given:
+        ck.fail("visibility.method", "a culling method", "no [visibility] table",
+                f"Add [visibility] with method = one of {', '.join(METHODS)}.", described=True)
+    check_rooms(ck, given, [o.group for o in scene.objects])
+    params = resolved(given)
+    method = params["method"]
     start = time.perf_counter()
-    built, cached = _built(scene, method, params)
+    built, cached = _built(scene, method, given, params)
     built_at = time.perf_counter()
-    view = view_from_camera(scene.camera, scene.image.width, scene.image.height)
-    box_min, box_max = built["box_min"], built["box_max"]
-    stats: dict = {"method": method, "objects_total": len(scene.objects), "structure_cached": cached}
-    everyone = np.arange(len(scene.objects))
-
-    def frustum_only(candidates):
-        candidates = np.asarray(candidates, int)
-        stats["objects_tested"] = stats.get("objects_tested", 0) + len(candidates)
-        return candidates[boxes_visible(view, box_min[candidates], box_max[candidates], exact)]
-
-    if method == "frustum":
-        volume = params.get("volume", "box")
-        if volume == "sphere":
-            valid = np.all(box_min <= box_max, 1)             # empty boxes: a point sphere at 0
-            centers, radii = aabb_bounding_sphere(np.where(valid[:, None], box_min, 0.0),
-                                                  np.where(valid[:, None], box_max, 0.0))   # 12.4.3
-            stats["objects_tested"] = len(everyone)
-            chosen = everyone[spheres_visible(view, centers, radii) & valid]
-        elif volume == "box":
-            chosen = frustum_only(everyone)
-        else:
-            raise ValueError(f"[visibility] volume: expected 'box' or 'sphere', got {volume!r}")
-    elif method == "grid":
-        grid = built["grid"]
-        corners = frustum_corners(view)
-        query = grid.query(corners.min(0), corners.max(0), ring=int(params.get("ring", 1)))
-        stats.update(cells_visited=query.cells_visited, cells_total=grid.cell_count)
-        chosen = frustum_only(query.objects)
-    elif method in ("quadtree", "octree"):
-        tree = built["tree"]
-        query = tree.frustum_query(view, exact)
-        stats.update(nodes_visited=query.nodes_visited, nodes_total=tree.node_count,
-                     objects_tested=query.objects_tested)
-        chosen = query.objects
-    elif method == "bsp":
-        chosen, visited = built["bsp"].frustum_query(view, exact)
-        stats.update(nodes_visited=visited, nodes_total=built["bsp"].node_count)
-    elif method == "pvs":
-        pvs, cell = built["pvs"], built["graph"].room_at(view.eye)
-        stats["cell"] = cell
-        if cell in pvs:
-            loose = [k for k, o in enumerate(scene.objects) if not o.group]
-            chosen = frustum_only(np.union1d(pvs[cell], loose))
-        else:                                         # no PVS for this cell: frustum only
-            chosen = frustum_only(everyone)
-    else:                                             # portals
-        graph = built["graph"]
-        result = graph.traverse(view, params.get("viewer_room"))
-        chosen = result.objects
-        stats.update(viewer_room=result.viewer_room, rooms_rendered=result.rendered,
-                     rooms_considered=[r for r in result.considered if r not in result.rendered],
-                     rooms_untouched=[r for r in graph.rooms
-                                      if r not in result.rendered and r not in result.considered],
-                     portals_tested=result.portals_tested, closed_portals=result.closed_skipped,
-                     portal_rects={r: [(q.x0, q.y0, q.x1, q.y1) for q in rs]
-                                   for r, rs in result.rects.items()})
-    chosen = np.asarray(np.sort(chosen), int)
+    frame = Frame(scene, params, built, view_from_camera(scene.camera, scene.image.width, scene.image.height),
+                  {"method": method, "objects_total": len(scene.objects), "structure_cached": cached})
+    chosen = np.asarray(np.sort(METHODS[method].query(frame)), int)
     end = time.perf_counter()
-    stats.update(objects_selected=int(len(chosen)),
-                 triangles_selected=int(sum(len(scene.objects[k].indices) for k in chosen)),
-                 triangles_total=int(sum(len(o.indices) for o in scene.objects)),
-                 build_s=built_at - start, query_s=end - built_at, time_s=end - start)
-    return Selection(chosen, stats)
+    frame.stats.update(objects_selected=int(len(chosen)),
+                       triangles_selected=int(sum(len(scene.objects[k].indices) for k in chosen)),
+                       triangles_total=int(sum(len(o.indices) for o in scene.objects)),
+                       build_s=built_at - start, query_s=end - built_at, time_s=end - start)
+    return Selection(chosen, frame.stats)

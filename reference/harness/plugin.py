@@ -33,13 +33,13 @@ import json
 import math
 import os
 import time
-import tomllib
 import uuid
 from collections import OrderedDict
 from pathlib import Path
 
 import pytest
 
+from impl.scene import SceneError, read_document
 from reference import project
 from reference.goldens import scene_content_sha256
 
@@ -502,9 +502,9 @@ class SceneFile(pytest.File):
         text = self.path.read_text(encoding="utf-8", errors="replace")
         error, raw = None, {}
         try:
-            raw = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            error = ValueError(f"{self.path}: not valid TOML: {exc}")
+            _, raw = read_document(self.path)        # size, syntax and nesting checked: no RecursionError
+        except SceneError as exc:
+            error = exc
         available = options.available_passes("pbr" in raw)
         passes, disabled = available, []
         if error is None:

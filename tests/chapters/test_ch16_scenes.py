@@ -13,7 +13,7 @@ import pytest
 
 from impl.geometry import intersect_rays_triangles
 from impl.render import render
-from impl.scene import load_scene
+from impl.scene import SceneError, load_scene
 from impl.visibility import build_triangle_bsp, classify_boxes, select_objects, view_from_camera
 from impl.visibility.bounds import object_boxes, object_rotations, world_vertices
 from impl.visibility.debug import bsp_region_map
@@ -330,11 +330,11 @@ def test_camera_outside_every_room_falls_back_to_the_frustum():
 
 def test_bad_visibility_tables_raise_clear_errors():
     sc = scene("ch16_frustum_boxes")
-    with pytest.raises(ValueError, match="method: expected one of"):
+    with pytest.raises(SceneError, match="visibility.method: expected one of"):
         select_objects(sc, method="octtree")
-    with pytest.raises(ValueError, match="Did you mean 'max_depth'"):
+    with pytest.raises(SceneError, match=r'visibility\.max_dpth: .*Did you mean "max_depth"'):
         select_objects(sc, method="quadtree", max_dpth=3)
-    with pytest.raises(ValueError, match="expected a viewpoint room among"):
+    with pytest.raises(SceneError, match=r"visibility\.viewpoints\.garage: expected a room among"):
         select_objects(scene("ch16_apartment_pvs"), viewpoints={"garage": [[0, 1, 0]]})
     with pytest.raises(ValueError, match="expected a room among"):
         select_objects(scene("ch16_apartment_portals"),
