@@ -108,15 +108,15 @@ def test_lights_parsed(tmp_path):
     np.testing.assert_array_equal(spot.specular, [1, 0, 0])
 
 
-def test_lighting_terms_and_pass_through_tables(tmp_path):
-    text = ('[compare]\nbook = { max_abs = 0.01 }\n[visibility]\nmethod = "grid"\ncell = 2\n'
+def test_lighting_terms_and_checked_tables_kept_as_written(tmp_path):
+    text = ('[compare]\nbook = { ssim = 0.99 }\n[visibility]\nmethod = "grid"\ncell_size = 2\n'
             '[lighting]\nterms = ["specular"]\nclamp = false\nspecular = "phong"\n' + HEADER + TRI)
     scene = load_scene(fixture(tmp_path, text))
     lt = scene.lighting
     assert (lt.ambient_term, lt.diffuse_term, lt.specular_term, lt.clamp, lt.specular_model) == (
         False, False, True, False, "phong")
-    assert scene.compare == {"book": {"max_abs": 0.01}}
-    assert scene.visibility == {"method": "grid", "cell": 2}
+    assert scene.compare == {"book": {"ssim": 0.99}}
+    assert scene.visibility == {"method": "grid", "cell_size": 2}      # unknown keys: tests/robustness
 
 
 # ---- Scene.sha256 ---------------------------------------------------------------------------

@@ -205,7 +205,7 @@ def test_fail_missing_stale_and_error_statuses(project):
     assert "renderer exploded" in out
     assert "To render the missing goldens: python -m reference render nogolden" in out
     assert "To re-render the stale goldens (after checking the change was intended): python -m reference render old" in out
-    assert "ssimm: unknown key" in out and "Did you mean 'ssim'" in out
+    assert "compare.book.ssimm: expected one of the keys" in out and "Did you mean 'ssim'" in out
     status = {(r["scene"], r["pass"]): r["status"] for r in results(pytester)["comparisons"]}
     assert status[("bright", "book")] == "fail" and status[("bright", "gbuffer")] == "pass"
     assert status[("nogolden", "book")] == "missing" and status[("old", "gbuffer")] == "stale"
