@@ -92,7 +92,8 @@ def judge(path: Path, root: Path, renderer=None, command: str = "python -m refer
         spp, dof = pbr_sampling(golden.meta)
         for pass_name in options.active_passes(scene.compare, scene.pbr is not None, path.name):
             policy = options.resolve(scene.compare, pass_name, path.name)
-            comp = compare_pass(pass_name, policy, impl, golden, ssaa=scene.image.ssaa, spp=spp, dof=dof)
+            comp = compare_pass(pass_name, policy, impl, golden, ssaa=scene.image.ssaa, spp=spp, dof=dof,
+                                scene=scene)
             verdict.comparisons[pass_name] = comp
             verdict.records.append(_record(verdict.name, pass_name, path.name, scene.chapter, policy, comp))
             if comp.status != "pass":

@@ -225,3 +225,15 @@ def test_report_page_shows_the_tie_class_and_count(loaded, tmp_path):
     png = oiio.ImageBuf(str(tmp_path / imgs["gbuffer_errors"])).get_pixels(oiio.UINT8)[..., :3].astype(int)
     tie_rgb = np.round(np.array(images.GBUFFER_CLASSES[CLASS_TIE][1]) * 255).astype(int)
     assert np.all(png == tie_rgb, axis=-1).sum() == comp.metrics["tie_pixels"] > 0
+
+
+@pytest.mark.parametrize("name", ["ch15_tie_room_corner", "ch15_tie_texel_edge"])
+def test_the_fuzzer_judges_ties_as_the_harness_does(request, name):
+    """reference.fuzz.judge renders a fixture with both renderers and compares it with the
+    harness's gates: with the scene passed on, a tie scene is no fuzzer finding."""
+    from reference.fuzz.judge import judge
+
+    harness = request.config.pluginmanager.get_plugin("golden-harness")
+    verdict = judge(harness.scenes_dir / f"{name}.toml", harness.scenes_dir)
+    assert verdict.status == "pass", verdict.summary()
+    assert all(c.metrics["tie_pixels"] > 0 for c in verdict.comparisons.values())
