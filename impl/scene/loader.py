@@ -54,6 +54,7 @@ def load_scene(path: str | Path, root: str | Path | None = None) -> Scene:
     compare = doc.get("compare", {})
     validate_compare(compare, "pbr" in doc, str(path))
     visibility = copy.deepcopy(parse_visibility(ck, doc.get("visibility", {})))
+    ctx.camera, ctx.width = camera, image.width
     objects = parse_objects(ctx, entries)                # the expensive part: tables checked first
     lights = [parse_light(ck, f"lights[{k}]", t)
               for k, t in enumerate(ck.table_list("lights", doc.get("lights", [])))]

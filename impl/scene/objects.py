@@ -19,6 +19,7 @@ from impl.mesh.weld import weld
 
 from .files import resolve_inside
 from .limits import MAX_ARRAY_COPIES, MESH_FACES, MESH_VERTICES, OBJECT_TRIANGLES, SCENE_TRIANGLES, TEXTURE_PIXELS
+from .lod import apply_lod, parse_lod
 from .model import BarycentricPattern, Material, Object, Texture
 from .errors import SceneError
 from .schema import Checker
@@ -31,7 +32,7 @@ MESH_KINDS = GENERATOR_NAMES + ("file",) + INLINE_KINDS
 
 OBJECT_KEYS = {"name", "group", "mesh", "params", "file", "vertices", "indices", "uvs",
                "vertex_normals", "normals", "weld", "position", "orientation", "quaternion",
-               "scale", "shading", "cull", "array", "material", "uv_projection"}
+               "scale", "shading", "cull", "array", "material", "uv_projection", "lod"}
 MATERIAL_KEYS = {"diffuse", "specular", "shininess", "texture", "texture_filter", "texture_wrap",
                  "opacity", "alpha_cutoff", "pattern"}
 PATTERN_KEYS = {"type", "triangle"}
@@ -50,6 +51,8 @@ class Context:
     files: list[Path] = field(default_factory=list)   # referenced files, first-use order
     builtins: list[str] = field(default_factory=list)  # builtin textures used
     textures: dict = field(default_factory=dict)       # source -> texels
+    camera: object = None                          # for level of detail (15.7.1): the camera
+    width: int = 0                                 # and the image width in pixels
 
     def use_file(self, path: Path) -> None:
         if path not in self.files:
@@ -63,7 +66,7 @@ def parse_objects(ctx: Context, entries: list[dict]) -> list[Object]:
     triangles = 0
     for k, table in enumerate(entries):
         copies = parse_object(ctx, f"objects[{k}]", table, default_name=f"object{len(objects) + 1}")
-        triangles += len(copies) * len(copies[0].indices)
+        triangles += sum(len(c.indices) for c in copies)
         SCENE_TRIANGLES.check(ctx.ck.file, f"objects[{k}]", triangles, "triangles up to this object")
         for obj in copies:
             if obj.name in ids:
@@ -99,11 +102,15 @@ def parse_object(ctx: Context, key: str, table: dict, default_name: str) -> list
             arr.setflags(write=False)
     obj = Object(name, positions, indices, normals, uvs, position, orientation, quaternion, scale,
                  material, shading, cull, kind, group)
-    if "array" not in t:
-        return [obj]
-    count, spacing = parse_array(ck, f"{key}.array", t["array"])
-    return [replace(obj, name=f"{name}[{i},{j},{k}]", position=position + spacing * (i, j, k))
-            for k in range(count[2]) for j in range(count[1]) for i in range(count[0])]
+    copies = [obj]
+    if "array" in t:
+        count, spacing = parse_array(ck, f"{key}.array", t["array"])
+        copies = [replace(obj, name=f"{name}[{i},{j},{k}]", position=position + spacing * (i, j, k))
+                  for k in range(count[2]) for j in range(count[1]) for i in range(count[0])]
+    if "lod" in t:                # 15.7.1: each copy draws the level its projected size selects
+        spec = parse_lod(ck, f"{key}.lod", t["lod"])
+        copies = [apply_lod(c, spec, ctx.camera, ctx.width) for c in copies]
+    return copies
 
 
 def parse_rotation(ck: Checker, key: str, t: dict) -> tuple[np.ndarray | None, np.ndarray | None]:
