@@ -93,7 +93,7 @@ def judge(path: Path, root: Path, renderer=None, command: str = "python -m refer
         for pass_name in options.active_passes(scene.compare, scene.pbr is not None, path.name):
             policy = options.resolve(scene.compare, pass_name, path.name)
             comp = compare_pass(pass_name, policy, impl, golden, ssaa=scene.image.ssaa, spp=spp, dof=dof,
-                                scene=scene)
+                                scene=scene)      # the plugin's call: edge and texel ties need the scene
             verdict.comparisons[pass_name] = comp
             verdict.records.append(_record(verdict.name, pass_name, path.name, scene.chapter, policy, comp))
             if comp.status != "pass":

@@ -90,3 +90,13 @@ def test_argparse_errors_exit_2_with_one_line(capsys, argv):
         cli.main(["fuzz", *argv])
     assert exc.value.code == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("name", ["ch15_tie_room_corner", "ch15_tie_texel_edge"])
+def test_the_judge_gives_the_harness_verdict_on_tie_fixtures(name, scenes_dir):
+    """The fuzzer judges as the harness does, tie rules included (they need the loaded scene:
+    judged without it, these committed fixtures fail their id/albedo and book gates)."""
+    from reference.fuzz.judge import judge
+    verdict = judge(scenes_dir / f"{name}.toml", scenes_dir)
+    assert verdict.status == "pass", verdict.summary()
+    assert {r["pass"] for r in verdict.records} == {"gbuffer", "book"}
