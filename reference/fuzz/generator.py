@@ -177,7 +177,8 @@ def draw_fixture(seed: int, index: int, options: Options = Options()) -> dict:
     doc = {"scene": {"chapter": 15, "description": f"fuzz scene {index} of seed {seed}"}, "image": image}
     if pbr:
         obj, radius = draw_pbr_object(d, focus)
-        doc["camera"], eye = draw_camera(d, focus, fit_radius=radius)
+        view = PBR_OPEN_VIEWS.get(obj["mesh"], {})
+        doc["camera"], eye = draw_camera(d, focus, fit_radius=radius, **view)
         doc.update(draw_pbr_tables(d, obj, radius, focus, eye))
         return doc
     doc["camera"], eye = draw_camera(d, focus)
@@ -202,8 +203,10 @@ def draw_fixture(seed: int, index: int, options: Options = Options()) -> dict:
     return doc
 
 
-def draw_camera(d: Draw, focus, *, fit_radius: float | None = None) -> tuple[dict, np.ndarray]:
-    """A camera aimed at ``focus`` from 3-9 units; returns (table, eye).
+def draw_camera(d: Draw, focus, *, fit_radius: float | None = None, azimuth=(-180, 180),
+                elevation=(-30, 70)) -> tuple[dict, np.ndarray]:
+    """A camera aimed at ``focus`` from 3-9 units, from the given ranges of azimuth (from +z
+    towards +x) and elevation (degrees); returns (table, eye).
 
     With ``fit_radius`` (a [pbr] scene's object) the distance makes the object's bounding
     sphere span 25-70 % of the image width, so that the statistical gates see enough pixels,
@@ -218,7 +221,7 @@ def draw_camera(d: Draw, focus, *, fit_radius: float | None = None) -> tuple[dic
     if fit_radius is not None:
         half = math.atan(d.num(0.25, 0.7) * math.tan(math.radians(fov or 60.0) / 2))
         distance = round(max(fit_radius / math.sin(half), 1.5 * fit_radius + 0.6), 3)
-    azimuth, elevation = math.radians(d.num(-180, 180)), math.radians(d.num(-30, 70))
+    azimuth, elevation = math.radians(d.num(*azimuth)), math.radians(d.num(*elevation))
     forward = np.array([math.sin(azimuth) * math.cos(elevation), -math.sin(elevation),
                         math.cos(azimuth) * math.cos(elevation)])
     eye = np.asarray(focus) - forward * distance
@@ -410,9 +413,11 @@ def draw_material(d: Draw, *, pbr: bool = False) -> dict:
     return m
 
 
-def draw_placement(d: Draw, t: dict, radius: float, *, pbr: bool = False) -> float:
-    """Adds rotation and scale to object table ``t``; returns the scaled bounding radius."""
+def draw_placement(d: Draw, t: dict, radius: float, *, turn: bool = True) -> float:
+    """Adds rotation (``turn``) and scale to object table ``t``, mirrored only with ``turn``;
+    returns the scaled bounding radius."""
     rotation = d.pick(("none", "orientation", "quaternion"), (2, 2, 1)) if d.has("transform") else "none"
+    rotation = rotation if turn else "none"
     if rotation == "orientation":
         t["orientation"] = {"heading": d.num(-180, 180), "pitch": d.num(-90, 90), "bank": d.num(-180, 180)}
     elif rotation == "quaternion":                  # deliberately not normalised
@@ -428,7 +433,7 @@ def draw_placement(d: Draw, t: dict, radius: float, *, pbr: bool = False) -> flo
         else:
             factors = d.vec(0.4, 1.5)
             t["scale"], scale = factors, max(factors)
-    if d.chance(0.2, "mirror"):
+    if turn and d.chance(0.2, "mirror"):
         factors = np.broadcast_to(np.asarray(t.get("scale", 1.0), float), (3,)).copy()
         flips = d.pick(([-1, 1, 1], [1, -1, 1], [1, 1, -1], [-1, -1, -1], [-1, -1, 1]))
         t["scale"] = _r(factors * flips)
@@ -477,6 +482,11 @@ def draw_object(d: Draw, k: int, focus) -> dict:
     return t
 
 
+#: [pbr] open meshes stay unturned and are seen from their front side only (the loader's rule:
+#: Mitsuba shows a back face black, impl culls it): the plane faces +y, the quad -z
+PBR_OPEN_VIEWS = {"plane": {"elevation": (20, 70)}, "quad": {"azimuth": (-60, 60), "elevation": (-30, 45)}}
+
+
 def draw_pbr_object(d: Draw, focus) -> tuple[dict, float]:
     """The one object of a [pbr] scene (convex, Phong-shaded; the loader's [pbr] rules) and
     its bounding radius around ``focus``."""
@@ -496,7 +506,7 @@ def draw_pbr_object(d: Draw, focus) -> tuple[dict, float]:
             params["segments"] = max(params["segments"], 64)
             if kind == "sphere":
                 params["rings"] = max(params["rings"], 32)
-    radius = draw_placement(d, obj, radius, pbr=True) + 0.5   # + the offset from focus
+    radius = draw_placement(d, obj, radius, turn=kind not in PBR_OPEN_VIEWS) + 0.5   # + the offset from focus
     obj["material"] = draw_material(d, pbr=True)
     return obj, radius
 
