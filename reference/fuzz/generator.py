@@ -165,7 +165,7 @@ def _r(v, digits: int = 3) -> list[float]:
 def draw_fixture(seed: int, index: int, options: Options = Options()) -> dict:
     """Scene ``index`` of ``seed``: a TOML document (see the module docstring)."""
     d = Draw(seed, index, options)
-    pbr = d.chance(0.12, "pbr")
+    pbr = d.chance(0.1, "pbr")
     (w_lo, w_hi), (h_lo, h_hi) = SIZE_RANGE
     size = d.int(w_lo, w_hi), d.int(h_lo, h_hi)       # always drawn: a size option keeps the scene
     image = {"width": options.width or size[0], "height": options.height or size[1]}
@@ -511,9 +511,10 @@ def draw_pbr_object(d: Draw, focus) -> tuple[dict, float]:
     return obj, radius
 
 
-#: [pbr] samples per pixel: the bias gate (5e-3 of the mean) is below the noise of 256 spp on
-#: scenes with two lights (Mitsuba picks one emitter per sample) and little coverage
-PBR_SPP = (1024,)
+#: [pbr] samples per pixel: the bias gate (5e-3 of the mean) is at the noise level of 256 spp
+#: on scenes with two lights (Mitsuba picks one emitter per sample) and little coverage; with
+#: the object filling 25-70 % of the width, 512 spp kept the bias <= 2.1e-3 (16 scenes, 128x96)
+PBR_SPP = (512,)
 
 
 def draw_pbr_tables(d: Draw, obj: dict, radius: float, focus, eye) -> dict:
