@@ -30,7 +30,7 @@ FEATURES = {
     "spot": "spot lights (hotspot, falloff, direction or target)",
     "attenuation": "linear and inverse-square attenuation",
     "lighting": "[lighting] specular model, terms, clamp",
-    "texture": "built-in, PNG and generated textures, filters, wraps",
+    "texture": "built-in, PNG and generated textures, filters, wraps, uv projections",
     "pattern": "material.pattern (barycentric tiling)",
     "opacity": "material.opacity < 1 (blending in fixture order)",
     "alpha_test": "material.alpha_cutoff (alpha test)",
@@ -50,6 +50,7 @@ MESH_FILES = ("meshes/fuzz_dome.ply", "meshes/fuzz_prism.obj")   # see generated
 BUILTIN_TEXTURES = ("builtin:quadrants", "builtin:checker", "builtin:uvgrid", "builtin:cutout")
 #: PNG textures the runner provides next to the fixtures (see :func:`generated_textures`).
 FILE_TEXTURES = ("textures/fuzz_noise.png", "textures/fuzz_alpha.png")
+UV_PROJECTIONS = ("planar_x", "planar_y", "planar_z", "spherical", "cylindrical", "cubic")
 VISIBILITY_METHODS = ("frustum", "grid", "quadtree", "octree", "bsp")
 
 
@@ -470,6 +471,8 @@ def draw_object(d: Draw, k: int, focus) -> dict:
         if kind != "teapot" and d.chance(0.4):
             t["weld"] = d.pick((1e-9, 1e-6, 1e-3))
     t["material"] = draw_material(d)
+    if d.chance(0.12, "texture"):
+        t["uv_projection"] = d.pick(UV_PROJECTIONS)
     if d.chance(0.15, "array"):
         count = [d.int(1, 3), d.int(1, 2), d.int(1, 3)]
         if count == [1, 1, 1]:

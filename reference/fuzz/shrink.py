@@ -15,7 +15,7 @@ TABLES = ("visibility", "fog", "lighting", "ambient", "pbr")
 IMAGE_KEYS = ("ssaa", "background")
 CAMERA_KEYS = ("pixel_aspect", "clip_style", "up", "near", "far", "fov_x")
 OBJECT_KEYS = ("array", "orientation", "quaternion", "scale", "normals", "weld", "cull", "shading",
-               "uvs", "vertex_normals")
+               "uv_projection", "uvs", "vertex_normals")
 MATERIAL_KEYS = (("texture", "texture_filter", "texture_wrap"), ("pattern",), ("opacity",),
                  ("alpha_cutoff",), ("specular", "shininess"), ("texture_filter",), ("texture_wrap",),
                  ("diffuse",))

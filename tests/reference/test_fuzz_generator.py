@@ -76,7 +76,8 @@ def test_every_drawn_fixture_loads_and_the_schema_is_covered(assets):
                                               "texture_wrap", "opacity", "alpha_cutoff", "pattern")]
                 + ["texture:builtin", "texture:textures/fuzz_noise.png", "texture:textures/fuzz_alpha.png"]
                 + [f"object:{k}" for k in ("orientation", "quaternion", "scale", "array", "cull", "shading",
-                                            "normals", "weld", "uvs", "vertex_normals")]
+                                            "normals", "weld", "uvs", "vertex_normals",
+                                            "uv_projection")]
                 + [f"table:{t}" for t in ("fog", "lighting", "ambient", "pbr", "visibility")]
                 + ["fog:radial", "fog:depth", "mirrored"])
     missing = [e for e in expected if not seen[e]]

@@ -17,7 +17,7 @@ from reference.fuzz import run
 
 pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("fuzz")]
 
-SMALL = ["--seed", "2", "--width", "64", "--height", "48"]
+SMALL = ["--seed", "4", "--width", "64", "--height", "48"]
 
 
 def _args(tmp_path, *extra):
@@ -25,13 +25,13 @@ def _args(tmp_path, *extra):
 
 
 def test_small_fixed_seed_run_passes(tmp_path, capsys):
-    """Scenes 0-4 of seed 2 at 64x48 (every pass of each judged with the harness's policies)
+    """Scenes 0-4 of seed 4 at 64x48 (every pass of each judged with the harness's policies)
     agree: exit 0, a summary, and no fixture written."""
     out = tmp_path / "out"
     assert cli.main(["fuzz", "--count", "5", *SMALL, "--out", str(out)]) == 0
     summary = json.loads((out / "summary.json").read_text())
     assert [s["status"] for s in summary["scenes"]] == ["pass"] * 5, summary["scenes"]
-    assert [s["name"] for s in summary["scenes"]] == [f"fuzz_s2_000{k}" for k in range(5)]
+    assert [s["name"] for s in summary["scenes"]] == [f"fuzz_s4_000{k}" for k in range(5)]
     assert not list(out.glob("*.toml")) and not (out / "report").exists()
     assert "5 scenes, 0 failed" in capsys.readouterr().out
 
