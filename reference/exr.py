@@ -1,4 +1,6 @@
-"""Float32 OpenEXR and 8-bit PNG files through OpenImageIO (synchronous writes, named channels).
+"""Float32 OpenEXR and 8-bit PNG files through OpenImageIO (named channels). Every write goes
+through :func:`impl.atomic.write_image` (temp file, read-back check, rename): a failure raises
+``WriteError`` (an ``OSError``) naming the path and leaves the previous file intact.
 
 Channels are written as ``float`` (never the float16 default of many writers) and read back
 by name, so the order OpenEXR stores them in (alphabetical) does not matter.
@@ -9,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from impl.atomic import write_image
 
 # OpenImageIO stamps EXRs with the current time unless told otherwise; a fixed stamp makes
 # identical renders byte-identical files (git stores an unchanged golden once).
@@ -28,22 +31,9 @@ def write_exr(path: Path | str, channels: dict[str, np.ndarray]) -> None:
     first = next(iter(shapes.values()))
     if len(first) != 2 or any(s != first for s in shapes.values()):
         raise ValueError(f"write_exr({path}): expected channels of one (H, W) shape, got {shapes}")
-    oiio = _oiio()
-    height, width = first
     names = list(channels)
     pixels = np.stack([np.asarray(channels[n], np.float32) for n in names], axis=-1)
-    spec = oiio.ImageSpec(width, height, len(names), "float")
-    spec.channelnames = tuple(names)
-    spec.attribute("compression", "zip")
-    spec.attribute("DateTime", FIXED_DATETIME)
-    out = oiio.ImageOutput.create(str(path))
-    if out is None or not out.open(str(path), spec):
-        raise OSError(f"cannot write {path}: {oiio.geterror()}")
-    try:
-        if not out.write_image(np.ascontiguousarray(pixels)):
-            raise OSError(f"cannot write {path}: {out.geterror()}")
-    finally:
-        out.close()
+    write_image(path, pixels, names, {"compression": "zip", "DateTime": FIXED_DATETIME})
 
 
 def read_exr(path: Path | str) -> dict[str, np.ndarray]:
@@ -89,14 +79,4 @@ def linear_to_srgb8(rgb: np.ndarray) -> np.ndarray:
 
 def write_png(path: Path | str, rgb8: np.ndarray) -> None:
     """Write an ``(H, W, 3)`` uint8 image as PNG."""
-    oiio = _oiio()
-    rgb8 = np.ascontiguousarray(rgb8, np.uint8)
-    spec = oiio.ImageSpec(rgb8.shape[1], rgb8.shape[0], rgb8.shape[2], "uint8")
-    out = oiio.ImageOutput.create(str(path))
-    if out is None or not out.open(str(path), spec):
-        raise OSError(f"cannot write {path}: {oiio.geterror()}")
-    try:
-        if not out.write_image(rgb8):
-            raise OSError(f"cannot write {path}: {out.geterror()}")
-    finally:
-        out.close()
+    write_image(path, np.ascontiguousarray(rgb8, np.uint8))

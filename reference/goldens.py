@@ -25,6 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
+from impl.atomic import write_text
+
 from .exr import read_exr, read_rgb_exr, write_exr, write_png, write_rgb_exr
 
 FORMAT_VERSION = 1
@@ -207,8 +209,8 @@ def write_golden_folder(folder: Path, *, gbuffer: dict, book: np.ndarray, meta: 
         write_rgb_exr(folder / "pbr.exr", pbr)
         write_rgb_exr(folder / "pbr_variance.exr", pbr_variance)
     write_png(folder / "preview.png", preview)
-    (folder / "meta.json").write_text(json.dumps(dict(meta, format_version=FORMAT_VERSION),
-                                                 indent=2, sort_keys=True) + "\n")
+    write_text(folder / "meta.json", json.dumps(dict(meta, format_version=FORMAT_VERSION),
+                                                indent=2, sort_keys=True) + "\n")
 
 
 def write_golden_atomic(name: str, root: str | Path, write) -> Path:

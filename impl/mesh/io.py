@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..atomic import write_bytes, write_text
 from ..optional import require
 from .mesh_files import MeshFileError
 from .obj import read_obj
@@ -96,10 +97,7 @@ def _write_ply(path, mesh):
     header = ["ply", "format binary_little_endian 1.0", f"element vertex {mesh.vertex_count}"]
     header += [f"property double {name}" for name in names]
     header += [f"element face {mesh.triangle_count}", "property list uchar int vertex_indices", "end_header"]
-    with open(path, "wb") as file:
-        file.write(("\n".join(header) + "\n").encode("ascii"))
-        file.write(vertices.tobytes())
-        file.write(faces.tobytes())
+    write_bytes(path, ("\n".join(header) + "\n").encode("ascii") + vertices.tobytes() + faces.tobytes())
 
 
 def _write_obj(path, mesh):
@@ -111,7 +109,7 @@ def _write_obj(path, mesh):
     tag = "{0}/{0}/{0}" if mesh.uvs is not None and mesh.normals is not None else (
         "{0}/{0}" if mesh.uvs is not None else ("{0}//{0}" if mesh.normals is not None else "{0}"))
     lines += ["f " + " ".join(tag.format(i + 1) for i in tri) for tri in mesh.indices]
-    path.write_text("\n".join(lines) + "\n")
+    write_text(path, "\n".join(lines) + "\n")
 
 
 def load_pyvista_example(name) -> TriMesh:

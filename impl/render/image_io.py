@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import atomic
 from ..optional import require
 
 PASSES = ("color", "depth", "normal", "uv", "id")
@@ -63,27 +64,17 @@ def pass_image(result, pass_name: str = "color", display: bool = False) -> tuple
 
 
 def write_image(path, result, pass_name: str = "color") -> Path:
-    """Write one pass of ``result`` to ``path`` (.exr: raw float32; .png: 8-bit, see module doc)."""
-    oiio = require("OpenImageIO", "writing PNG/EXR images")
-
+    """Write one pass of ``result`` to ``path`` (.exr: raw float32; .png: 8-bit, see module doc),
+    atomically (:func:`impl.atomic.write_image`: a failed write raises ``WriteError`` and leaves
+    any previous file intact)."""
+    require("OpenImageIO", "writing PNG/EXR images")
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix not in (".exr", ".png"):
         raise ValueError(f"write_image: expected an output file ending in .png or .exr, got {str(path)!r}")
     img, names = pass_image(result, pass_name, display=suffix == ".png")
     if suffix == ".png":
-        data, fmt = np.round(np.clip(img, 0.0, 1.0) * 255.0).astype(np.uint8), oiio.UINT8
+        data = np.round(np.clip(img, 0.0, 1.0) * 255.0).astype(np.uint8)
     else:
-        data, fmt = np.ascontiguousarray(img, dtype=np.float32), oiio.FLOAT
-    spec = oiio.ImageSpec(data.shape[1], data.shape[0], data.shape[2], fmt)
-    spec.channelnames = names
-    out = oiio.ImageOutput.create(str(path))
-    if out is None:
-        raise ValueError(f"write_image: OpenImageIO cannot write {str(path)!r}: {oiio.geterror()}")
-    try:
-        if not out.open(str(path), spec) or not out.write_image(data):
-            raise ValueError(f"write_image: writing {str(path)!r} failed: {out.geterror()}; "
-                             f"check that the folder exists and is writable")
-    finally:
-        out.close()
-    return path
+        data = np.ascontiguousarray(img, dtype=np.float32)
+    return atomic.write_image(path, data, names)

@@ -39,6 +39,7 @@ from pathlib import Path
 
 import pytest
 
+from impl.atomic import write_text
 from impl.scene import SceneError, read_document
 from reference import project
 from reference.goldens import scene_content_sha256
@@ -384,7 +385,7 @@ class Harness:
             folder = self.report_dir / ".parts"
             folder.mkdir(parents=True, exist_ok=True)
             part = folder / f"{self.worker_id}-{uuid.uuid4().hex[:8]}.json"
-            part.write_text(json.dumps(report.json_safe(self._part())))
+            write_text(part, json.dumps(report.json_safe(self._part())))
             self.config.workeroutput["harness_part"] = str(part)
             return
         parts = [self._part()] + [json.loads(p.read_text()) for p in self.part_files if p.is_file()]

@@ -21,6 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
+from impl.atomic import write_text
+
 from . import images
 from .compare import Comparison
 
@@ -233,23 +235,23 @@ def write_report(out_dir: Path, records: list[dict], tests: list[dict], session:
                  "disabled": facts.get("disabled", []), "render": facts.get("render")}
         html = scene_tpl.render(common | {"root": "../"}, scene=scene, records=recs,
                                 gradients=gradients, classes=images.GBUFFER_CLASSES)
-        (out_dir / "scenes" / f"{name}.html").write_text(html, encoding="utf-8")
+        write_text(out_dir / "scenes" / f"{name}.html", html)
 
     timings = dict(session.get("timings", {}))
     session = dict(session, timings=timings)
-    (out_dir / "index.html").write_text(env.get_template("index.html").render(
+    write_text(out_dir / "index.html", env.get_template("index.html").render(
         common, records=records, counts=counts, statuses=STATUSES, session=session,
         screenshot=screenshot, culling={name: culling_badge(facts.get("render"))
-                                        for name, facts in scenes.items()}), encoding="utf-8")
+                                        for name, facts in scenes.items()}))
 
     groups = group_tests(tests)
     totals = {"total": len(tests), "passed": sum(g["passed"] for g in groups),
               "failed": sum(g["failed"] for g in groups), "skipped": sum(g["skipped"] for g in groups)}
-    (out_dir / "chapters.html").write_text(env.get_template("chapters.html").render(
-        common, groups=groups, totals=totals), encoding="utf-8")
+    write_text(out_dir / "chapters.html", env.get_template("chapters.html").render(
+        common, groups=groups, totals=totals))
 
     timings["report writing"] = time.perf_counter() - t0
     results = {"session": session, "counts": counts, "comparisons": records,
                "tests": tests, "scenes": scenes}
-    (out_dir / "results.json").write_text(json.dumps(json_safe(results), indent=1), encoding="utf-8")
+    write_text(out_dir / "results.json", json.dumps(json_safe(results), indent=1))
     return out_dir / "index.html"

@@ -92,12 +92,21 @@ def _imports(path: Path):
 
 
 def test_reference_imports_nothing_of_impl_but_impl_scene():
-    """The golden suite is a second implementation: it may read scenes (impl.scene) only."""
+    """The golden suite is a second implementation: it may read scenes (impl.scene) only, and
+    write files through impl.atomic (file writing, which nothing compares; a leaf module)."""
     modules = [p for p in REFERENCE.rglob("*.py") if "harness" not in p.relative_to(REFERENCE).parts]
     assert len(modules) >= 10
     offending = [(p.name, m) for p in modules for m in _imports(p)
-                 if (m == "impl" or m.startswith("impl.")) and not (m == "impl.scene" or m.startswith("impl.scene."))]
+                 if (m == "impl" or m.startswith("impl.")) and not (m == "impl.scene" or m.startswith("impl.scene."))
+                 and m != "impl.atomic"]
     assert offending == []
+
+
+def test_impl_atomic_is_a_leaf_that_imports_nothing_of_impl():
+    """impl.atomic may be imported by every layer of impl and by reference because it imports
+    no other part of impl."""
+    atomic = REFERENCE.parent / "impl" / "atomic.py"
+    assert [m for m in _imports(atomic) if m == "impl" or m.startswith("impl.")] == []
 
 
 def test_independence_check_catches_a_forbidden_import(tmp_path):
