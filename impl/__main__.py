@@ -2,7 +2,9 @@
 
 Bad input (a fixture that fails validation, an unknown pass, an unwritable output) and a
 missing optional dependency (OpenImageIO for images, pyvista for mesh files: the ``io`` extra)
-exit with status 2 and one line on stderr naming the problem and the fix.
+exit with status 2 and one line on stderr naming the problem and the fix. The image is written
+atomically (:mod:`impl.atomic`): a failed write (e.g. a full disk) exits 2 and leaves no partial
+file and any previous file at that path intact; Ctrl-C exits 130 with one line.
 """
 from __future__ import annotations
 
@@ -34,6 +36,15 @@ def _fail(message: str) -> int:
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
+    try:
+        return _render(args)
+    except KeyboardInterrupt:
+        print(f"interrupted; {args.output} was not written (any previous file there is unchanged)",
+              file=sys.stderr)
+        return 130
+
+
+def _render(args) -> int:
     from impl.optional import MissingDependency
     from impl.render import render, write_image
     from impl.scene import load_scene
@@ -59,7 +70,7 @@ def main(argv=None) -> int:
     try:
         result = render(scene, ssaa=args.ssaa)
         write_image(args.output, result, args.pass_name)
-    except (ValueError, MissingDependency) as exc:
+    except (ValueError, OSError, MissingDependency) as exc:   # OSError: impl.atomic.WriteError
         return _fail(" ".join(str(exc).split()))
     stats = result.stats
     print(f"wrote {args.output} ({args.pass_name}): {stats['triangles_drawn']}/"

@@ -133,7 +133,7 @@ def write_image(path: str | Path, pixels, channel_names=None, attributes: dict |
         ok = out.close() and ok
         errors = " ".join(filter(None, (errors, out.geterror()))).strip()
         if not ok or errors:
-            raise WriteError(path, f"OpenImageIO: {errors.splitlines()[0] if errors else 'the write failed'}")
+            raise WriteError(path, _full_disk_hint(tmp, f"OpenImageIO: {_first_line(errors) or 'the write failed'}"))
         _check_read_back(path, tmp, pixels, kinds[pixels.dtype], channel_names)
     return path
 
@@ -144,7 +144,8 @@ def _check_read_back(path: Path, tmp: Path, pixels, fmt: str, channel_names) -> 
 
     inp = oiio.ImageInput.open(str(tmp))
     if inp is None:
-        raise WriteError(path, f"the written file cannot be read back ({oiio.geterror() or 'truncated?'})")
+        raise WriteError(path, _full_disk_hint(tmp, "the written file cannot be read back "
+                                                    f"({_first_line(oiio.geterror()) or 'truncated'})"))
     try:
         names = list(inp.spec().channelnames)
         back = inp.read_image(0, 0, 0, pixels.shape[2], fmt)
@@ -155,5 +156,18 @@ def _check_read_back(path: Path, tmp: Path, pixels, fmt: str, channel_names) -> 
         back = np.asarray(back)[..., [names.index(n) for n in channel_names]]   # EXR sorts channels
     if back is None or errors or np.shape(back) != pixels.shape or not np.array_equal(
             back, pixels, equal_nan=pixels.dtype.kind == "f"):
-        raise WriteError(path, "the written file reads back incomplete or different "
-                               f"({errors or 'truncated: is the file system full?'})")
+        raise WriteError(path, _full_disk_hint(tmp, "the written file reads back incomplete or "
+                                                    f"different ({_first_line(errors) or 'truncated'})"))
+
+
+def _first_line(text: str) -> str:
+    return next((line.strip() for line in (text or "").splitlines() if line.strip()), "")
+
+
+def _full_disk_hint(tmp: Path, reason: str) -> str:
+    """OpenImageIO hides ENOSPC; say so when the file system has no space left."""
+    try:
+        full = os.statvfs(tmp.parent).f_bavail == 0
+    except OSError:
+        full = False
+    return f"No space left on device: {reason}" if full else reason

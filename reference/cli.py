@@ -3,10 +3,21 @@
 Renders the goldens of the scene fixtures in the project's scenes folder into its goldens
 folder, ``NAME/`` each (atomically); the folders default to the ini file's ``harness_scenes_dir``
 and ``harness_golden_dir`` (``tests/scenes`` and ``golden`` when unset), relative to the ini
-file's folder or, without one, the working directory (``reference.project``), with a progress bar on stderr and a summary of what was written. ``--check``
+file's folder or, without one, the working directory (``reference.project``), with a progress
+bar on stderr and a summary of what was written. ``--check``
 re-renders into a temporary folder and reports the largest difference per pass against the
 committed golden, writing nothing; it exits 1 if any differs beyond the re-render noise
 tolerance (see ``reference.render_golden.CHECK_TOLERANCE``) or a golden is missing.
+
+Errors follow one rule: bad arguments (an unknown fixture, a ``--scenes`` folder that does not
+exist, a ``--root`` that is a file) exit 2 with one ``error:`` line naming the problem and the
+fix. A fixture that fails to load, render, write or read back does not stop the run: the other
+fixtures are rendered, each failure is listed at the end as one ``error: NAME: ...`` line, and
+the run exits 2. A run holds ``ROOT/.golden-run.lock`` (see :func:`reference.goldens.golden_lock`);
+a second run on the same folder says which run holds it and waits.
+
+Subcommands: each is a ``_parser`` subparser plus an entry ``COMMANDS[name] = function(args)``
+returning the exit status; :class:`CliError` raised anywhere becomes the one-line exit 2.
 """
 from __future__ import annotations
 
@@ -19,6 +30,10 @@ from pathlib import Path
 
 from . import goldens, project
 from .fuzz import run as fuzz_run
+
+
+class CliError(Exception):
+    """A problem with the command line itself: printed as one ``error:`` line, exit status 2."""
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -50,71 +65,129 @@ def _progress(k: int, n: int, label: str, start: float) -> None:
     sys.stderr.flush()
 
 
-def select(args, fixtures: dict[str, Path], scene) -> list[str]:
-    """The fixture names to render, in order, without repeats; ``scene(name)`` loads one."""
+def _say(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
+
+
+def one_line(err: BaseException) -> str:
+    """An exception as one line: SceneError, WriteError and our ValueErrors already name the
+    file and the fix; anything else (a Mitsuba error) gets its type in front."""
+    text = " ".join(str(err).split()) or "(no message)"
+    if isinstance(err, (ValueError, OSError)):
+        return text
+    return f"{type(err).__name__}: {text}"
+
+
+def fixtures_in(scenes: Path) -> dict[str, Path]:
+    """``{name: path}`` of the fixtures in the ``--scenes`` folder, which must exist and hold some."""
+    from impl.scene import list_fixtures
+
+    found = list_fixtures(scenes) if scenes.is_dir() else []
+    if not found:
+        what = "holds no *.toml fixtures" if scenes.is_dir() else "is not a folder"
+        raise CliError(f"--scenes {scenes}: {what}; pass the folder holding the NAME.toml fixtures "
+                       f"(default: the ini file's harness_scenes_dir, else tests/scenes)")
+    return {p.stem: p for p in found}
+
+
+def golden_root(root: Path) -> Path:
+    """The resolved ``--root``: an existing folder or a path where one can be made."""
+    resolved = goldens.resolve_root(root)
+    if resolved.exists() and not resolved.is_dir():
+        raise CliError(f"--root {root}: {resolved} is a file, not a folder; pass a folder for the "
+                       f"goldens (default golden/)")
+    try:
+        resolved.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise CliError(f"--root {root}: cannot create {resolved} ({err.strerror or err}); pass a "
+                       f"writable folder") from None
+    return resolved
+
+
+def select(args, fixtures: dict[str, Path], scene, failures: dict[str, str]) -> list[str]:
+    """The fixture names to render, in order, without repeats; ``scene(name)`` loads one (a
+    fixture that fails to load for ``--missing``/``--stale`` lands in ``failures``)."""
+    if not (args.names or args.all or args.missing or args.stale):
+        raise CliError("name the fixtures to render, or pass --all, --missing or --stale")
     chosen = list(args.names)
     unknown = [n for n in chosen if n not in fixtures]
     if unknown:
-        raise SystemExit(f"error: unknown fixture(s) {unknown}; expected names of {args.scenes}/*.toml, "
-                         f"e.g. {sorted(fixtures)[:3]}")
+        raise CliError(f"unknown fixture(s) {unknown}; expected names of {args.scenes}/*.toml, "
+                       f"e.g. {sorted(fixtures)[:3]}")
     if args.all:
         chosen += list(fixtures)
     if args.missing or args.stale:
         for name in fixtures:
-            status = goldens.golden_status(scene(name), args.root)
+            try:
+                status = goldens.golden_status(scene(name), args.root)
+            except Exception as err:              # noqa: BLE001 -- listed, the run goes on
+                failures[name] = one_line(err)
+                continue
             if (args.missing and status == "missing") or (args.stale and status == "stale"):
                 chosen.append(name)
-    if not (args.names or args.all or args.missing or args.stale):
-        raise SystemExit("error: name the fixtures to render, or pass --all, --missing or --stale")
-    return list(dict.fromkeys(chosen))
+    return [n for n in dict.fromkeys(chosen) if n not in failures]
+
+
+def check_one(name: str, scene, rendered, root: Path, command: str):
+    """Re-render ``name`` into a temp folder and compare with ``root/name`` -> a summary row."""
+    from .render_golden import Rendered, compare, tolerance, write_scene_golden
+
+    with tempfile.TemporaryDirectory() as tmp:
+        write_scene_golden(scene, rendered, Path(tmp), command)
+        fresh = goldens.read_golden(name, Path(tmp))
+    old = goldens.read_golden(name, root)
+    diffs = compare(old, Rendered(fresh.gbuffer, fresh.book, fresh.pbr, fresh.pbr_variance))
+    bad = [key for key, d in diffs.items() if d > tolerance(key)]
+    status = "missing" if not old.exists else goldens.golden_status(scene, root)
+    return (name, status, rendered.timings, diffs, bad)
 
 
 def run_render(args) -> int:
-    from impl.scene import list_fixtures, load_scene
+    from impl.scene import load_scene
 
-    from .render_golden import Rendered, compare, render_scene, tolerance, write_scene_golden
+    from .render_golden import render_scene, tolerance, write_scene_golden
     from .variant import chosen_variant, mitsuba
 
-    fixtures = {p.stem: p for p in list_fixtures(args.scenes)}
-    loaded = {}
+    fixtures = fixtures_in(args.scenes)
+    root = golden_root(args.root)
+    loaded, failures = {}, {}
 
     def scene_of(name):                   # each fixture is loaded (and hashed) once per run
         if name not in loaded:
             loaded[name] = load_scene(fixtures[name], root=args.scenes)
         return loaded[name]
-    names = select(args, fixtures, scene_of)
-    if not names:
-        print("nothing to render: every selected golden is up to date")
-        return 0
-    mitsuba(args.variant)
-    command = "python -m reference " + " ".join(shlex.quote(a) for a in sys.argv[1:])
-    if not args.check:
-        goldens.remove_leftovers(args.root)
-    start = time.perf_counter()
-    rows, failed = [], []
-    for k, name in enumerate(names):
-        _progress(k, len(names), name, start)
-        scene = scene_of(name)
-        rendered = render_scene(scene)
-        if args.check:
-            with tempfile.TemporaryDirectory() as tmp:
-                write_scene_golden(scene, rendered, Path(tmp), command)
-                fresh = goldens.read_golden(name, Path(tmp))
-            old = goldens.read_golden(name, args.root)
-            diffs = compare(old, Rendered(fresh.gbuffer, fresh.book, fresh.pbr, fresh.pbr_variance))
-            bad = [key for key, d in diffs.items() if d > tolerance(key)]
-            status = "missing" if not old.exists else goldens.golden_status(scene, args.root)
-            if bad or status != "ok":
-                failed.append(name)
-            rows.append((name, status, rendered.timings, diffs, bad))
-        else:
-            write_scene_golden(scene, rendered, args.root, command)
-            rows.append((name, "written", rendered.timings, None, None))
-    _progress(len(names), len(names), "done", start)
+
+    with goldens.golden_lock(root, exclusive=not args.check, say=_say):
+        names = select(args, fixtures, scene_of, failures)
+        if not names and not failures:
+            print("nothing to render: every selected golden is up to date")
+            return 0
+        mitsuba(args.variant)
+        command = "python -m reference " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+        if not args.check:
+            goldens.remove_leftovers(root)
+        start = time.perf_counter()
+        rows, differ = [], []
+        for k, name in enumerate(names):
+            _progress(k, len(names), name, start)
+            try:
+                scene = scene_of(name)
+                rendered = render_scene(scene)
+                if args.check:
+                    rows.append(check_one(name, scene, rendered, root, command))
+                    if rows[-1][1] != "ok" or rows[-1][4]:
+                        differ.append(name)
+                else:
+                    write_scene_golden(scene, rendered, root, command)
+                    rows.append((name, "written", rendered.timings, None, None))
+            except ImportError:
+                raise                             # a missing package: main names the install
+            except Exception as err:          # noqa: BLE001 -- one fixture must not stop the run
+                failures[name] = one_line(err)
+        _progress(len(names), len(names), "done", start)
     if sys.stderr.isatty():
         sys.stderr.write("\n")
     total = time.perf_counter() - start
-    root = goldens.resolve_root(args.root)
     for name, status, timings, diffs, bad in rows:
         t = " ".join(f"{k}={v:.2f}s" for k, v in timings.items())
         line = f"{name:<36} {status:<8} {t}"
@@ -128,10 +201,19 @@ def run_render(args) -> int:
         print(line)
     verb = "checked" if args.check else "wrote"
     print(f"{verb} {len(rows)} golden(s) in {root} with {chosen_variant()} in {total:.1f}s")
-    if failed:
-        print(f"{len(failed)} differ or are missing/stale: {' '.join(failed)}")
-        return 1
-    return 0
+    if differ:
+        print(f"{len(differ)} differ or are missing/stale: {' '.join(differ)}")
+    if failures:
+        for name, message in failures.items():
+            _say(f"error: {name}: {message}")
+        if len(failures) > 1 or rows:
+            _say(f"{len(failures)} fixture(s) failed ({' '.join(failures)}); the other {len(rows)} "
+                 f"were {'checked' if args.check else 'rendered'}")
+        return 2
+    return 1 if differ else 0
+
+
+COMMANDS = {"render": run_render, "fuzz": fuzz_run.main}
 
 
 def main(argv=None) -> int:
@@ -141,12 +223,14 @@ def main(argv=None) -> int:
         args.scenes = args.scenes or where.scenes
         args.root = args.root or where.goldens
     try:
-        if args.command == "render":
-            return run_render(args)
-        if args.command == "fuzz":
-            return fuzz_run.main(args)
+        return COMMANDS[args.command](args)
+    except CliError as err:
+        _say(f"error: {err}")
     except ModuleNotFoundError as exc:     # the suite extra is not installed
-        print(f"error: python -m reference {args.command} needs the Python package {exc.name}, "
-              f"which is not installed; install it with: pip install \"mathprimer3d[suite]\"",
-              file=sys.stderr)
+        _say(f"error: python -m reference {args.command} needs the Python package {exc.name}, "
+             f"which is not installed; install it with: pip install \"mathprimer3d[suite]\"")
+    except KeyboardInterrupt:
+        _say("interrupted: the goldens finished so far are written, the one in progress is not "
+             "(its previous version is intact)")
+        return 130
     return 2

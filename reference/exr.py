@@ -41,16 +41,23 @@ def read_exr(path: Path | str) -> dict[str, np.ndarray]:
     oiio = _oiio()
     inp = oiio.ImageInput.open(str(path))
     if inp is None:
-        raise OSError(f"cannot read {path}: {oiio.geterror()}")
+        raise OSError(f"cannot read {path}: {_first_line(oiio.geterror())}")
     try:
         spec = inp.spec()
         pixels = inp.read_image(0, 0, 0, spec.nchannels, "float")
+        errors = inp.geterror()
     finally:
         inp.close()
-    if pixels is None:
-        raise OSError(f"cannot read {path}: {oiio.geterror()}")
+    if pixels is None or errors:
+        raise OSError(f"cannot read {path}: {_first_line(errors or oiio.geterror())}")
     pixels = np.asarray(pixels, np.float32).reshape(spec.height, spec.width, spec.nchannels)
     return {name: pixels[..., k].copy() for k, name in enumerate(spec.channelnames)}
+
+
+def _first_line(error: str) -> str:
+    """OpenImageIO's first error line, or a reason when it gave none (it often does not)."""
+    lines = [line.strip() for line in (error or "").splitlines() if line.strip()]
+    return lines[0] if lines else "not a complete image file (truncated or corrupt)"
 
 
 def write_rgb_exr(path: Path | str, rgb: np.ndarray) -> None:

@@ -15,17 +15,19 @@ nothing is ever resolved against where this package is installed.
 from __future__ import annotations
 
 import dataclasses
+import fcntl
 import hashlib
 import json
 import os
 import shutil
 import uuid
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from impl.atomic import write_text
+from impl.atomic import WriteError, write_text
 
 from .exr import read_exr, read_rgb_exr, write_exr, write_png, write_rgb_exr
 
@@ -101,13 +103,26 @@ def read_golden(name: str, root: str | Path = "golden") -> Golden:
     meta_path = folder / "meta.json"
     if not meta_path.is_file():
         return golden
-    golden.meta = json.loads(meta_path.read_text())
+    golden.meta = read_meta(meta_path)
     if (folder / "gbuffer.exr").is_file():
         golden.gbuffer = channels_to_gbuffer(read_exr(folder / "gbuffer.exr"))
     for key, filename in IMAGE_FILES.items():
         if (folder / filename).is_file():
             setattr(golden, key, read_rgb_exr(folder / filename))
     return golden
+
+
+def read_meta(path: Path) -> dict:
+    """``meta.json`` as a dict; a ``ValueError`` naming the file if it is not a JSON object."""
+    try:
+        meta = json.loads(Path(path).read_bytes().decode("utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise ValueError(f"{path}: expected a UTF-8 JSON object, got unreadable content ({err}); "
+                         f"re-render the golden") from None
+    if not isinstance(meta, dict):
+        raise ValueError(f"{path}: expected a JSON object, got a JSON {type(meta).__name__}; "
+                         f"re-render the golden")
+    return meta
 
 
 HASH_SIGNIFICANT_BITS = 20     # float content is hashed rounded to this many significant bits
@@ -187,8 +202,8 @@ def golden_status(scene, root: str | Path = "golden") -> str:
     if not meta_path.is_file():
         return "missing"
     try:
-        meta = json.loads(meta_path.read_text())
-    except json.JSONDecodeError:
+        meta = read_meta(meta_path)
+    except ValueError:                  # unreadable: re-rendering replaces it
         return "stale"
     if meta.get("scene_sha256") != scene.sha256:
         return "stale"
@@ -219,13 +234,15 @@ def write_golden_atomic(name: str, root: str | Path, write) -> Path:
     root = resolve_root(root)
     root.mkdir(parents=True, exist_ok=True)
     final = root / name
-    token = uuid.uuid4().hex[:8]
+    token = f"{os.getpid()}-{uuid.uuid4().hex[:8]}"
     tmp = root / f".{name}.tmp-{token}"
     tmp.mkdir()
     try:
         write(tmp)
-    except BaseException:
+    except BaseException as err:
         shutil.rmtree(tmp, ignore_errors=True)
+        if isinstance(err, WriteError):       # name the golden's file, not the temp folder's
+            raise WriteError(final / Path(err.path).name, err.reason) from None
         raise
     old = root / f".{name}.old-{token}"
     if final.exists():
@@ -237,7 +254,8 @@ def write_golden_atomic(name: str, root: str | Path, write) -> Path:
 
 def remove_leftovers(root: str | Path = "golden") -> list[Path]:
     """Delete temporary folders left by interrupted writes (``.NAME.tmp-*``) and restore a
-    golden whose swap was interrupted between its two renames (``.NAME.old-*``)."""
+    golden whose swap was interrupted between its two renames (``.NAME.old-*``). Call it only
+    while holding :func:`golden_lock` (another run's folders would look like leftovers)."""
     root = resolve_root(root)
     removed = []
     if not root.is_dir():
@@ -253,3 +271,34 @@ def remove_leftovers(root: str | Path = "golden") -> list[Path]:
             os.rename(p, final)
         removed.append(p)
     return removed
+
+
+LOCK_NAME = ".golden-run.lock"
+
+
+@contextmanager
+def golden_lock(root: str | Path = "golden", exclusive: bool = True, say=None):
+    """Hold ``root/.golden-run.lock`` (``fcntl.flock``) for a golden run: exclusive for a run
+    that writes, shared for one that only reads (``--check``), so that two runs never clean up
+    or swap each other's folders. A run that finds the lock held calls ``say(message)``
+    ("another golden run (pid N) holds ROOT; waiting ...") and waits. The lock file holds the
+    writer's pid; it is the one file not written atomically (a lock must keep its inode)."""
+    root = resolve_root(root)
+    root.mkdir(parents=True, exist_ok=True)
+    fd = os.open(root / LOCK_NAME, os.O_RDWR | os.O_CREAT, 0o644)
+    mode = fcntl.LOCK_EX if exclusive else fcntl.LOCK_SH
+    try:
+        try:
+            fcntl.flock(fd, mode | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 32, 0).decode("ascii", "replace").strip()
+            who = f"another golden run (pid {holder})" if holder.isdigit() else "another golden run"
+            if say is not None:
+                say(f"{who} holds {root}; waiting for it to finish ...")
+            fcntl.flock(fd, mode)
+        if exclusive:
+            os.ftruncate(fd, 0)
+            os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        yield root
+    finally:
+        os.close(fd)                    # releases the lock

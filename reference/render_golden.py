@@ -118,7 +118,8 @@ def compare(golden: goldens.Golden, rendered: Rendered) -> dict[str, float]:
             continue
         a, b = old.astype(np.float64), new.astype(np.float64)
         same_inf = np.isinf(a) & np.isinf(b)
-        d = np.where(same_inf, 0.0, np.abs(a - b))
+        with np.errstate(invalid="ignore"):           # inf - inf where both miss: masked next
+            d = np.where(same_inf, 0.0, np.abs(a - b))
         diffs[f"gbuffer.{key}"] = float(np.where(np.isnan(d), np.inf, d).max()) if d.size else 0.0
     for key in ("book", "pbr", "pbr_variance"):
         new, old = getattr(rendered, key), getattr(golden, key)

@@ -9,6 +9,8 @@ from .limits import MAX_RESOLUTION, MAX_SAMPLES, MAX_SSAA
 from .schema import Checker
 
 LIGHTING_TERMS = ("ambient", "diffuse", "specular")
+CLIP_MIN = float(np.finfo(np.float32).tiny)     # camera.near / far limits: positive normal float32
+CLIP_MAX = float(np.finfo(np.float32).max)
 
 
 def parse_header(ck: Checker, table: dict, stem: str) -> tuple[str, int, str]:
@@ -77,11 +79,13 @@ def parse_camera(ck: Checker, table: dict) -> Camera:
                 "neither", "Add one of them to aim the camera.", described=True)
     fov_x = ck.number("camera.fov_x", t.get("fov_x", 60.0), lo=0, hi=180, lo_open=True, hi_open=True,
                       fix="Use a full horizontal field of view in degrees, 0 < fov_x < 180.")
-    near = ck.number("camera.near", t.get("near", 0.1), lo=0, lo_open=True,
-                     fix="Use a near clip distance > 0 (e.g. 0.1).")
-    far = ck.number("camera.far", t.get("far", 1000.0))
-    if far <= near:
-        ck.fail("camera.far", f"a number > near = {near:g}", t.get("far", 1000.0),
+    near = ck.number("camera.near", t.get("near", 0.1), lo=CLIP_MIN, fix=(
+        f"Use a near clip distance >= {CLIP_MIN:.3g} (e.g. 0.1): the Mitsuba reference keeps clip "
+        f"distances as float32, where smaller values are 0."))
+    far = ck.number("camera.far", t.get("far", 1000.0), hi=CLIP_MAX, fix=(
+        f"Use a far clip distance <= {CLIP_MAX:.3g} (float32's largest number), e.g. 1000."))
+    if np.float32(far) <= np.float32(near):
+        ck.fail("camera.far", f"a number > near = {near:g} (also in float32)", t.get("far", 1000.0),
                 "Make far larger than near.")
     pixel_aspect = ck.number("camera.pixel_aspect", t.get("pixel_aspect", 1.0), lo=0, lo_open=True)
     clip_style = ck.choice("camera.clip_style", t.get("clip_style", "opengl"), ("opengl", "directx"))
