@@ -80,8 +80,8 @@ def parse_camera(ck: Checker, table: dict) -> Camera:
     fov_x = ck.number("camera.fov_x", t.get("fov_x", 60.0), lo=0, hi=180, lo_open=True, hi_open=True,
                       fix="Use a full horizontal field of view in degrees, 0 < fov_x < 180.")
     near = ck.number("camera.near", t.get("near", 0.1), lo=CLIP_MIN, fix=(
-        f"Use a near clip distance >= {CLIP_MIN:.3g} (e.g. 0.1): the Mitsuba reference keeps clip "
-        f"distances as float32, where smaller values are 0."))
+        f"Use a near clip distance > 0 that float32 can hold (>= {CLIP_MIN:.3g}), e.g. 0.1: the "
+        f"Mitsuba reference keeps clip distances as float32, where smaller values are 0."))
     far = ck.number("camera.far", t.get("far", 1000.0), hi=CLIP_MAX, fix=(
         f"Use a far clip distance <= {CLIP_MAX:.3g} (float32's largest number), e.g. 1000."))
     if np.float32(far) <= np.float32(near):
