@@ -7,6 +7,10 @@ of a pattern makes the goldens that use it stale.
 """
 from __future__ import annotations
 
+import os
+import sys
+import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -89,6 +93,23 @@ class TexturePixelsError(ValueError):
         super().__init__(f"{path}: {width} x {height} = {self.pixels} pixels, more than {limit}")
 
 
+@contextmanager
+def native_stderr(into: list):
+    """Collect into ``into`` what native code writes to file descriptor 2 during the block, so
+    that a message printed by a C library becomes part of one error line instead of a stray one."""
+    sys.stderr.flush()
+    with tempfile.TemporaryFile() as capture:
+        saved = os.dup(2)
+        os.dup2(capture.fileno(), 2)
+        try:
+            yield
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            capture.seek(0)
+            into.append(capture.read().decode("utf-8", "replace"))
+
+
 def read_texture(path: Path, max_pixels: int | None = None) -> np.ndarray:
     """Read an image file raw (no sRGB decoding): 8-bit -> byte/255, 16-bit -> value/65535,
     float kept; colour and alpha exactly as stored (straight alpha: OpenImageIO would otherwise
@@ -111,11 +132,16 @@ def read_texture(path: Path, max_pixels: int | None = None) -> np.ndarray:
                              f"{spec.nchannels} channels, depth {spec.depth}")
         base = str(spec.format)
         fmt, scale = {"uint8": ("uint8", 255.0), "uint16": ("uint16", 65535.0)}.get(base, ("float", 1.0))
-        data = inp.read_image(0, 0, 0, spec.nchannels, fmt)
+        printed = []
+        with native_stderr(printed):          # libpng prints a damaged file's error itself
+            data = inp.read_image(0, 0, 0, spec.nchannels, fmt)
+        errors = inp.geterror()
     finally:
         inp.close()
-    if data is None:
-        raise ValueError(f"cannot read image {path}: {oiio.geterror()}")
+    if data is None or errors:
+        errors = errors or oiio.geterror() or "".join(printed)
+        reason = next((line.strip() for line in errors.splitlines() if line.strip()), "truncated or corrupt")
+        raise ValueError(f"cannot read image {path}: {reason}")
     texels = (np.asarray(data, np.float64) / scale).astype(np.float32).reshape(
         spec.height, spec.width, spec.nchannels)
     if spec.nchannels in (1, 2):

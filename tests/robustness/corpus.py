@@ -8,6 +8,10 @@ harness.
 """
 from __future__ import annotations
 
+import os
+import struct
+import tempfile
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -41,8 +45,36 @@ class Case:
     name: str
     text: str | bytes
     expect: tuple[str, ...]                       # fragments of the one error line
-    files: dict[str, str] = field(default_factory=dict)
+    files: dict[str, str | bytes] = field(default_factory=dict)
     issue: str = ""                               # where in issue 11 it comes from
+    links: dict[str, str] = field(default_factory=dict)   # symbolic link -> its target
+
+
+def png_header(width: int, height: int) -> bytes:
+    """A PNG that declares ``width`` x ``height`` grey pixels and holds a few (a bomb's header)."""
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 0, 0, 0, 0)) \
+        + chunk(b"IDAT", zlib.compress(b"\0" * 4096)) + chunk(b"IEND", b"")
+
+
+def truncated_png() -> bytes:
+    """The first half of a valid 32 x 32 noisy RGB PNG."""
+    import numpy as np
+    from impl.atomic import write_image
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "noise.png"
+        write_image(path, np.random.default_rng(0).integers(0, 256, (32, 32, 3), dtype=np.uint8))
+        data = path.read_bytes()
+    return data[: len(data) // 2]
+
+
+PLY_HEADER = ("ply\nformat {fmt} 1.0\nelement vertex {nv}\nproperty float x\nproperty float y\n"
+              "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n")
+
+
+def mesh_file(name: str) -> str:
+    return f'mesh = "file"\nfile = "meshes/{name}"'
 
 
 CASES = [
@@ -57,13 +89,41 @@ CASES = [
     Case("bad_path_escape", fixture(obj='mesh = "file"\nfile = "../outside.obj"'),
          ("objects[0].file", "inside the fixtures folder"), issue="path confinement"),
     Case("bad_obj_lines_only", fixture(obj='mesh = "file"\nfile = "meshes/lines.obj"'),
-         ("objects[0].mesh", "no triangles"),
+         ("objects[0].file", "no faces"),
          files={"meshes/lines.obj": "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\nl 2 3\n"}, issue="4: zero triangles"),
     Case("bad_weld_collapses", fixture(obj='mesh = "box"\nweld = 100'), ("objects[0].mesh", "merged every triangle away"),
          issue="4: zero triangles"),
     Case("bad_strip_degenerate", fixture(obj='mesh = "strip"\nvertices = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]\n'
                                              'indices = [0, 0, 1, 1, 2, 2]'),
          ("objects[0].mesh", "no triangles"), issue="4: zero triangles"),
+    # issue 11 sections 1, 3 and 6 (the loader's checks of task inputs), through the command lines
+    Case("bad_ply_truncated", fixture(obj=mesh_file("cut.ply")), ("objects[0].file",),
+         files={"meshes/cut.ply": PLY_HEADER.format(fmt="binary_little_endian", nv=4).encode() + b"\0" * 10},
+         issue="1: truncated binary PLY"),
+    Case("bad_ply_huge_count", fixture(obj=mesh_file("huge.ply")), ("objects[0].file",),
+         files={"meshes/huge.ply": PLY_HEADER.format(fmt="ascii", nv=4294967295) + "0 0 0\n"},
+         issue="1: PLY header count"),
+    Case("bad_ply_negative_count", fixture(obj=mesh_file("neg.ply")), ("objects[0].file",),
+         files={"meshes/neg.ply": PLY_HEADER.format(fmt="ascii", nv=-5)}, issue="1: PLY header count"),
+    Case("bad_obj_nan", fixture(obj=mesh_file("nan.obj")), ("objects[0].file",),
+         files={"meshes/nan.obj": "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"}, issue="1: NaN vertex"),
+    Case("bad_icosphere_huge", fixture(obj='mesh = "icosphere"\nparams = { subdivisions = 14 }'),
+         ("objects[0].params", "limit object_triangles"), issue="3: size limit"),
+    Case("bad_png_bomb", fixture(obj='mesh = "quad"\n[objects.material]\ntexture = "textures/bomb.png"'),
+         ("objects[0].material.texture",), files={"textures/bomb.png": png_header(20000, 20000)},
+         issue="3: texture size limit"),
+    Case("bad_png_truncated", fixture(obj='mesh = "quad"\n[objects.material]\ntexture = "textures/cut.png"'),
+         ("objects[0].material.texture", "end of file"), files={"textures/cut.png": truncated_png()},
+         issue="texture file damaged (libpng printed its own line)"),
+    Case("bad_weld_huge", fixture(obj=SPHERE + "\nweld = 1e308"), ("objects[0].weld",), issue="6: edge value"),
+    Case("bad_quaternion_huge", fixture(obj=SPHERE + "\nquaternion = [1e308, 1e308, 0, 0]"),
+         ("objects[0].quaternion",), issue="6: edge value"),
+    Case("bad_nested_deep", fixture(obj=SPHERE + "\nname = " + "[" * 5000 + "]" * 5000), ("(toml)",),
+         issue="6: nesting"),
+    Case("bad_symlink_loop", fixture(obj=mesh_file("loop_a.ply")), ("objects[0].file",),
+         links={"meshes/loop_a.ply": "loop_b.ply", "meshes/loop_b.ply": "loop_a.ply"}, issue="6: link loop"),
+    Case("bad_long_name", fixture(obj=mesh_file("a" * 300 + ".ply")), ("objects[0].file",),
+         issue="6: long file name"),
     Case("bad_near_tiny", fixture("near = 1e-300"), ("camera.near", "float32"), issue="4: Mitsuba camera"),
     Case("bad_far_huge", fixture("far = 1e39"), ("camera.far", "float32"), issue="4: Mitsuba camera"),
 ]
@@ -77,8 +137,12 @@ def write_corpus(folder: Path, cases=CASES, good: tuple[str, ...] = ("good",)) -
     for case in cases:
         path = folder / f"{case.name}.toml"
         path.write_bytes(case.text if isinstance(case.text, bytes) else case.text.encode())
-        for rel, text in case.files.items():
+        for rel, data in case.files.items():
             (folder / rel).parent.mkdir(parents=True, exist_ok=True)
-            (folder / rel).write_text(text)
+            (folder / rel).write_bytes(data if isinstance(data, bytes) else data.encode())
+        for rel, target in case.links.items():
+            (folder / rel).parent.mkdir(parents=True, exist_ok=True)
+            if not (folder / rel).is_symlink():
+                os.symlink(target, folder / rel)
     (folder.parent / "outside.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
     return folder

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from children import error_lines, parallel, run_child
+from children import error_lines, run_child, run_module_batch
 from corpus import CASES, write_corpus
 
 
@@ -37,17 +37,28 @@ def test_the_loader_rejects_each_bad_fixture_with_a_scene_error(corpus, case):
 
 
 def test_impl_render_rejects_each_bad_fixture_in_one_line(corpus, tmp_path):
-    def one(case):
+    outs = []
+    for case in CASES:
         out = tmp_path / case.name / "out.png"
         out.parent.mkdir()
         out.write_bytes(b"previous output")
-        return case, out, run_child(["-m", "impl", "render", corpus / f"{case.name}.toml", "-o", out])
-    for case, out, proc in parallel(one, CASES):
-        lines = proc.stderr.strip().splitlines()
-        assert proc.returncode == 2 and len(lines) == 1, (case.name, proc.stderr)
+        outs.append(out)
+    results = run_module_batch("impl", [["render", corpus / f"{c.name}.toml", "-o", out]
+                                        for c, out in zip(CASES, outs)], tmp_path)
+    for case, out, result in zip(CASES, outs, results):
+        lines = result["output"].strip().splitlines()
+        assert result["code"] == 2 and len(lines) == 1, (case.name, result)
         assert lines[0].startswith(f"error: {corpus / case.name}.toml: "), lines[0]
         assert all(part in lines[0] for part in case.expect), (case.expect, lines[0])
         assert out.read_bytes() == b"previous output" and os.listdir(out.parent) == ["out.png"]
+
+
+def test_impl_render_is_a_real_child_process_too(corpus, tmp_path):
+    """One bad fixture through a plain ``python -m impl render`` (the batch above runs it with
+    runpy, as -m does)."""
+    proc = run_child(["-m", "impl", "render", corpus / "bad_fov.toml", "-o", tmp_path / "x.png"])
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "camera.fov_x" in proc.stderr
+    assert not (tmp_path / "x.png").exists()
 
 
 def test_reference_render_all_renders_the_good_fixture_and_lists_every_bad_one(corpus, tmp_path):
@@ -75,10 +86,10 @@ def test_reference_render_argument_errors_exit_2_in_one_line(corpus, tmp_path):
             (["no_such_fixture", "--scenes", corpus, "--root", tmp_path / "g"], "unknown fixture"),
             (["--scenes", corpus, "--root", tmp_path / "g"], "name the fixtures"),
             (["bad_fov", "--scenes", corpus, "--root", tmp_path / "g"], "camera.fov_x")]
-    procs = parallel(lambda r: run_child(["-m", "reference", "render", *r[0]]), runs)
-    for (args, message), proc in zip(runs, procs):
-        lines = error_lines(proc.stderr)
-        assert proc.returncode == 2 and len(lines) == 1 and message in lines[0], (args, proc.stderr)
+    results = run_module_batch("reference", [["render", *args] for args, _ in runs], tmp_path)
+    for (args, message), result in zip(runs, results):
+        lines = error_lines(result["output"])
+        assert result["code"] == 2 and len(lines) == 1 and message in lines[0], (args, result)
     assert not (tmp_path / "g" / "bad_fov").exists()
 
 
