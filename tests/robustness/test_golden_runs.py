@@ -80,27 +80,72 @@ def wait_for(predicate, timeout=60.0):
     return False
 
 
-def test_a_second_golden_run_on_the_same_folder_waits_for_the_first(tmp_path):
-    """Two real processes: before the lock, the second run's start-up cleanup deleted the first
-    run's live temp folder and the first died."""
-    names = [f"s{k}" for k in range(8)]
+HOLD = """
+import sys
+from reference.goldens import golden_lock
+with golden_lock(sys.argv[1]):
+    print("held", flush=True)
+    sys.stdin.read()                       # until the test closes stdin
+"""
+
+
+def child_env() -> dict:
+    return dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO), os.environ.get("PYTHONPATH", "")]))
+
+
+def test_a_golden_run_waits_while_another_process_holds_the_folder(tmp_path):
+    """A second process holds the lock (deterministically, however loaded the machine is): the
+    run says who holds the folder, waits without touching it, and renders once it is free."""
+    scenes = scenes_with(tmp_path / "scenes", ["w0", "w1"])
+    root = tmp_path / "golden"
+    (root / ".w0.tmp-1-abcd").mkdir(parents=True)          # a leftover the run will clean up
+    holder = subprocess.Popen([sys.executable, "-c", HOLD, str(root)], cwd=REPO, env=child_env(),
+                              stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    err = tmp_path / "run.err"
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        with open(err, "w") as err_file:
+            run = subprocess.Popen([sys.executable, "-m", "reference", "render", "--all", "--scenes", str(scenes),
+                                    "--root", str(root)], cwd=REPO, env=child_env(), stdout=subprocess.PIPE,
+                                   stderr=err_file, text=True)
+            message = f"another golden run (pid {holder.pid}) holds {root}; waiting"
+            assert wait_for(lambda: message in err.read_text(), timeout=120), err.read_text()
+            time.sleep(0.5)
+            assert run.poll() is None                          # still waiting
+            assert (root / ".w0.tmp-1-abcd").is_dir() and not (root / "w0").exists()
+            holder.stdin.close()                               # the holder lets go
+            out, _ = run.communicate(timeout=120)
+    finally:
+        for proc in (holder, locals().get("run")):
+            if proc is not None and proc.poll() is None:
+                proc.kill()
+    assert run.returncode == 0, err.read_text()
+    assert "wrote 2 golden(s)" in out
+    assert sorted(p.name for p in root.iterdir()) == [goldens.LOCK_NAME, "w0", "w1"]
+
+
+def test_two_golden_runs_at_once_both_finish_and_leave_consistent_goldens(tmp_path):
+    """Two real ``reference render --all`` on one folder, the second started while the first
+    holds it: before the lock, the second run's start-up cleanup deleted the first run's live
+    temp folder and the first died. Whether they overlap depends on the machine's load, so only
+    the outcome is asserted here (the waiting itself is the test above)."""
+    names = [f"s{k}" for k in range(6)]
     scenes = scenes_with(tmp_path / "scenes", names, size=(96, 72))
     root = tmp_path / "golden"
     root.mkdir()
     lock = root / goldens.LOCK_NAME
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO), os.environ.get("PYTHONPATH", "")]))
     args = [sys.executable, "-m", "reference", "render", "--all", "--scenes", str(scenes), "--root", str(root)]
-    first = subprocess.Popen(args, cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    first = subprocess.Popen(args, cwd=REPO, env=child_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             text=True)
     try:
-        assert wait_for(lambda: lock.is_file() and lock.read_text().strip() == str(first.pid))
+        assert wait_for(lambda: lock.is_file() and lock.read_text().strip() == str(first.pid), timeout=120)
         second = run_child(["-m", "reference", "render", "--all", "--scenes", scenes, "--root", root])
-        out, err = first.communicate(timeout=120)
+        out, err = first.communicate(timeout=180)
     finally:
         if first.poll() is None:
             first.kill()
     assert first.returncode == 0, err
     assert second.returncode == 0, second.stderr
-    assert f"another golden run (pid {first.pid}) holds {root}; waiting" in second.stderr
     assert f"wrote {len(names)} golden(s)" in out and f"wrote {len(names)} golden(s)" in second.stdout
     assert sorted(p.name for p in root.iterdir()) == sorted([goldens.LOCK_NAME] + names)
     for name in names:
