@@ -13,13 +13,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import shlex
 import sys
 import tempfile
 import time
-import uuid
 from pathlib import Path
+
+from impl.atomic import write_bytes
 
 from . import generator
 from .generator import FEATURES, Options, draw_fixture, fixture_name, to_toml
@@ -90,14 +90,9 @@ def check_args(args) -> tuple[Options, object]:
 # ------------------------------------------------------------------------------ files
 
 def write_atomic(path: Path, data: bytes | str) -> None:
-    """Write ``path`` through a temporary file in the same folder and a rename."""
+    """Write ``path`` atomically (:mod:`impl.atomic`: temp file in the same folder, fsync, rename)."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp-{uuid.uuid4().hex[:8]}")
-    try:
-        tmp.write_bytes(data.encode("utf-8") if isinstance(data, str) else data)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
+    write_bytes(path, data.encode("utf-8") if isinstance(data, str) else data)
 
 
 def write_assets(folder: Path) -> None:
@@ -108,12 +103,7 @@ def write_assets(folder: Path) -> None:
     for rel, texels in generator.generated_textures().items():
         path = folder / rel
         path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(f".{uuid.uuid4().hex[:8]}.tmp.png")
-        try:
-            write_png(tmp, texels)
-            os.replace(tmp, path)
-        finally:
-            tmp.unlink(missing_ok=True)
+        write_png(path, texels)                # atomic (impl.atomic.write_image)
 
 
 # ------------------------------------------------------------------------------ the run
