@@ -108,7 +108,8 @@ def write_text(path: str | Path, text: str, encoding: str = "utf-8") -> Path:
 def write_image(path: str | Path, pixels, channel_names=None, attributes: dict | None = None) -> Path:
     """Write an ``(H, W, C)`` uint8 or float32 array with OpenImageIO (format by suffix)
     atomically, read it back and compare before renaming it into place. ``attributes`` are
-    ImageSpec attributes (e.g. ``{"compression": "zip"}``)."""
+    ImageSpec attributes (e.g. ``{"compression": "zip"}``). Values are stored exactly as given,
+    also with an alpha channel (OpenImageIO would otherwise divide a PNG's colours by alpha)."""
     import numpy as np
     import OpenImageIO as oiio
 
@@ -122,6 +123,7 @@ def write_image(path: str | Path, pixels, channel_names=None, attributes: dict |
     spec = oiio.ImageSpec(width, height, nchannels, kinds[pixels.dtype])
     if channel_names is not None:
         spec.channelnames = tuple(channel_names)
+    spec.attribute("oiio:UnassociatedAlpha", 1)   # store alpha images' colours as given (straight)
     for key, value in (attributes or {}).items():
         spec.attribute(key, value)
     with atomic_path(path) as tmp:
@@ -142,7 +144,9 @@ def _check_read_back(path: Path, tmp: Path, pixels, fmt: str, channel_names) -> 
     import numpy as np
     import OpenImageIO as oiio
 
-    inp = oiio.ImageInput.open(str(tmp))
+    config = oiio.ImageSpec()
+    config.attribute("oiio:UnassociatedAlpha", 1)   # as written: no premultiplication on reading
+    inp = oiio.ImageInput.open(str(tmp), config)
     if inp is None:
         raise WriteError(path, _full_disk_hint(tmp, "the written file cannot be read back "
                                                     f"({_first_line(oiio.geterror()) or 'truncated'})"))
