@@ -424,3 +424,21 @@ def test_rendering_never_writes_into_the_scene_meshes(scale):
     render(make_scene([obj, quad_object(-2, -2, -1, -1, 4)]))
     for a, b in zip(before, (obj.positions, obj.indices, obj.uvs)):
         np.testing.assert_array_equal(a, b)
+
+
+def test_double_buffering_has_no_observable_meaning_a_finished_frame_is_never_touched():
+    """15.5: double buffering keeps the displayed (front) frame intact while the next one is drawn
+    into the back buffer. This pipeline displays nothing and returns each frame as new arrays once
+    it is complete, so the property that remains is that a returned frame is never written
+    again: rendering a different frame afterwards leaves the first one's colour and G-buffer
+    unchanged (the "flip" is the return)."""
+    first = render(make_scene([quad_object(-0.5, -0.5, 0.5, 0.5, 2.0)]))
+    kept = {"color": first.color.copy(), **{k: v.copy() for k, v in first.gbuffer.items()}}
+    second = render(make_scene([quad_object(-1.0, -0.2, 0.3, 0.9, 3.0, material=make_material((0.2, 0.9, 0.1)))]))
+    assert not np.array_equal(second.color, first.color)
+    assert np.array_equal(first.color, kept["color"])
+    for key, value in first.gbuffer.items():
+        assert np.array_equal(value, kept[key], equal_nan=True), key
+    for key in first.gbuffer:
+        assert not np.shares_memory(first.gbuffer[key], second.gbuffer[key]), key
+    assert not np.shares_memory(first.color, second.color)
