@@ -108,3 +108,7 @@ def test_the_size_is_the_world_bounding_sphere(tmp_path):
     path.write_text(text.replace("lod = ", "position = [0, 0, -30]\nlod = "))
     off = [len(o.indices) for o in load_scene(path).objects]
     assert off == [len(o.indices) for o in plain_scene.objects]
+    # turned by heading 180 deg the offset points the other way (object -> world rotation counts)
+    path.write_text(text.replace("lod = ", "position = [0, 0, 30]\norientation = { heading = 180 }\nlod = "))
+    turned = [len(o.indices) for o in load_scene(path).objects]
+    assert turned == [len(o.indices) for o in plain_scene.objects]
