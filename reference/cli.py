@@ -16,6 +16,10 @@ fixtures are rendered, each failure is listed at the end as one ``error: NAME: .
 the run exits 2. A run holds ``ROOT/.golden-run.lock`` (see :func:`reference.goldens.golden_lock`);
 a second run on the same folder says which run holds it and waits.
 
+``--shard K/N`` renders shard K of N of the selection (``reference.harness.shard``);
+``merge-reports SHARD_DIR... --out DIR`` turns the report folders of ``pytest --shard=K/N`` runs
+into one report (``reference.harness.merge``).
+
 Subcommands: each is a ``_parser`` subparser plus an entry ``COMMANDS[name] = function(args)``
 returning the exit status; :class:`CliError` raised anywhere becomes the one-line exit 2.
 """
@@ -52,6 +56,11 @@ def _parser() -> argparse.ArgumentParser:
                    help="fixtures folder (default: the ini file's harness_scenes_dir, else tests/scenes)")
     r.add_argument("--root", type=project.resolve, default=None,
                    help="goldens folder (default: the ini file's harness_golden_dir, else golden/)")
+    r.add_argument("--shard", metavar="K/N", default=None,
+                   help="render only shard K of N of the selection (balanced by recorded cost)")
+    m = sub.add_parser("merge-reports", help="merge the report folders of pytest --shard runs into one")
+    m.add_argument("shards", nargs="+", type=project.resolve, metavar="SHARD_DIR")
+    m.add_argument("--out", type=project.resolve, required=True, metavar="DIR", help="merged report folder")
     fuzz_run.add_parser(sub)
     return p
 
@@ -145,9 +154,14 @@ def check_one(name: str, scene, rendered, root: Path, command: str):
 def run_render(args) -> int:
     from impl.scene import load_scene
 
+    from .harness import shard
     from .render_golden import render_scene, tolerance, write_scene_golden
     from .variant import chosen_variant, mitsuba
 
+    try:
+        shard_of = shard.parse(args.shard) if args.shard else None
+    except shard.ShardError as err:
+        raise CliError(str(err)) from None
     fixtures = fixtures_in(args.scenes)
     root = golden_root(args.root)
     loaded, failures = {}, {}
@@ -159,6 +173,8 @@ def run_render(args) -> int:
 
     with goldens.golden_lock(root, exclusive=not args.check, say=_say):
         names = select(args, fixtures, scene_of, failures)
+        if shard_of is not None:
+            names = shard.select(names, root, *shard_of)
         if not names and not failures:
             print("nothing to render: every selected golden is up to date")
             return 0
@@ -213,7 +229,18 @@ def run_render(args) -> int:
     return 1 if differ else 0
 
 
-COMMANDS = {"render": run_render, "fuzz": fuzz_run.main}
+def run_merge(args) -> int:
+    """``merge-reports``: the shards' report folders into one report."""
+    from .harness import merge
+    try:
+        index = merge.merge(args.shards, args.out)
+    except merge.MergeError as err:
+        raise CliError(str(err)) from None
+    print(f"merged {len(args.shards)} report folder(s) into {index}")
+    return 0
+
+
+COMMANDS = {"render": run_render, "fuzz": fuzz_run.main, "merge-reports": run_merge}
 
 
 def main(argv=None) -> int:

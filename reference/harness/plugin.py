@@ -44,7 +44,7 @@ from impl.scene import SceneError, read_document
 from reference import project
 from reference.goldens import scene_content_sha256
 
-from . import options, report
+from . import options, report, shard
 from .compare import compare_pass
 
 #: Scenes, renders and goldens kept per worker; a scene's passes are adjacent in the
@@ -72,6 +72,10 @@ def pytest_addoption(parser):
     group.addoption("--scenes-dir", default=None, help="scene fixtures folder (ini harness_scenes_dir)")
     group.addoption("--golden-dir", default=None, help="goldens folder (ini harness_golden_dir)")
     group.addoption("--report-dir", default=None, help="HTML report folder (ini harness_report_dir)")
+    group.addoption("--shard", default=None, metavar="K/N",
+                    help="run shard K of N (scenes balanced by their golden's recorded cost, other "
+                         "tests by node id); merge the shards' reports with python -m reference "
+                         "merge-reports")
     # "" = unset: the default of reference.project.DEFAULTS (tests/scenes, golden, reports)
     parser.addini("harness_scenes_dir", "scene fixtures folder (default tests/scenes)", default="")
     parser.addini("harness_golden_dir", "goldens folder (default golden)", default="")
@@ -208,6 +212,11 @@ class Harness:
         self.scenes_dir = option_path(config, "scenes_dir", "harness_scenes_dir")
         self.golden_dir = option_path(config, "golden_dir", "harness_golden_dir")
         self.report_dir = option_path(config, "report_dir", "harness_report_dir")
+        spec = config.getoption("shard")
+        try:
+            self.shard = shard.parse(spec) if spec else None
+        except shard.ShardError as exc:
+            raise pytest.UsageError(str(exc)) from None
         self.is_worker = hasattr(config, "workerinput")
         self.worker_id = config.workerinput["workerid"] if self.is_worker else "main"
         self.records: dict[tuple[str, str], dict] = {}
@@ -311,6 +320,8 @@ class Harness:
             record["timings"]["compare"] = time.perf_counter() - t
             self.timings["comparisons"] += record["timings"]["compare"]
             record.update(metrics=comp.metrics, gates=comp.gates, status=comp.status)
+            for gate in comp.gates:          # --junitxml carries them (record_property)
+                item.user_properties.append((f"{pass_name}.{gate['metric']}", gate["value"]))
             t = time.perf_counter()
             record["images"], record["diff_scale"] = report.write_comparison_images(
                 comp, self.report_dir, name, pass_name)
@@ -338,6 +349,8 @@ class Harness:
             record["status"] = "error"
             record["message"] = f"{name} [{pass_name}]: ERROR {type(exc).__name__}: {exc}"
             raise
+        finally:
+            item.user_properties.append(("golden_status", record["status"]))
 
     @staticmethod
     def _missing(golden, pass_name: str) -> str:
@@ -346,6 +359,23 @@ class Harness:
         need = {"gbuffer": ["gbuffer"], "book": ["book"], "pbr": ["pbr", "pbr_variance"]}[pass_name]
         absent = [k for k in need if getattr(golden, k) is None]
         return f"{golden.path}: no {', '.join(k + '.exr' for k in absent)}" if absent else ""
+
+    @pytest.hookimpl(trylast=True)           # after -k / -m: balance what is left
+    def pytest_collection_modifyitems(self, session, config, items):
+        if self.shard is None:
+            return
+        k, n = self.shard
+        scenes = shard.select([i.scene_name for i in items if isinstance(i, GoldenItem)],
+                              self.golden_dir, k, n)
+        keep = set(scenes)
+        kept, dropped = [], []
+        for item in items:
+            mine = (item.scene_name in keep if isinstance(item, GoldenItem)
+                    else shard.nodeid_in_shard(item.nodeid, k, n))
+            (kept if mine else dropped).append(item)
+        if dropped:
+            config.hook.pytest_deselected(items=dropped)
+            items[:] = kept
 
     def pytest_deselected(self, items):
         self.deselected += sum(isinstance(i, GoldenItem) for i in items)
@@ -388,7 +418,8 @@ class Harness:
             write_text(part, json.dumps(report.json_safe(self._part())))
             self.config.workeroutput["harness_part"] = str(part)
             return
-        parts = [self._part()] + [json.loads(p.read_text()) for p in self.part_files if p.is_file()]
+        parts = [self._part()] + [report.json_restore(json.loads(p.read_text()))
+                                  for p in self.part_files if p.is_file()]
         for p in self.part_files:
             p.unlink(missing_ok=True)
         if (self.report_dir / ".parts").is_dir() and not any((self.report_dir / ".parts").iterdir()):
@@ -405,14 +436,11 @@ class Harness:
                 timings[k] = timings.get(k, 0.0) + v
         deselected = max([self.deselected] + [part.get("deselected", 0) for part in parts])
         failed = self._emptiness(records, session.exitstatus, deselected)
-        for status, what in (("missing", "render the missing goldens"), ("stale", "re-render the stale goldens "
-                                                                        "(after checking the change was intended)")):
-            names = sorted({r["scene"] for r in records if r["status"] == status})
-            if names:
-                self.notes.append(f"To {what}: python -m reference render {' '.join(names)}")
+        self.notes += report.fix_notes(records)
         timings["numeric and other tests (sum of durations)"] = sum(t["duration"] for t in self.tests.values())
         timings["session wall"] = time.perf_counter() - self.t_start
         info = {"finished": time.strftime("%Y-%m-%d %H:%M:%S"), "workers": max(self.workers, 1),
+                "shard": "/".join(map(str, self.shard)) if self.shard else None,
                 "timings": timings, "notes": self.notes,
                 "empty_reason": " ".join(self.notes)}
         t = time.perf_counter()
@@ -490,6 +518,10 @@ class Harness:
                                          or "none") + (f" (near threshold: {near})" if near else ""))
         for note in self.notes:
             tr.write_line(note)
+        failing = [r for r in self.records_merged if r["status"] != "pass"]
+        for r in sorted(failing, key=lambda r: (r["scene"], r["pass"])):
+            tr.write_line(f"  {r['status'].upper():<7} {r['scene']} [{r['pass']}]: "
+                          f"{self.report_dir / 'scenes' / (r['scene'] + '.html')}#{r['pass']}")
         tr.write_line("time split (s; summed over workers): " + ", ".join(
             f"{k} {v:.2f}" for k, v in self.timings_merged.items() if not math.isnan(v)))
         tr.write_line(f"report: {self.index_path}")

@@ -88,6 +88,28 @@ def json_safe(value):
     return value
 
 
+def json_restore(value):
+    """Inverse of :func:`json_safe` for what was read back: "inf", "-inf", "nan" -> floats."""
+    if isinstance(value, dict):
+        return {k: json_restore(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [json_restore(v) for v in value]
+    if value in ("inf", "-inf", "nan"):
+        return float(value)
+    return value
+
+
+def fix_notes(records: list[dict]) -> list[str]:
+    """The commands that make the missing goldens and re-render the stale ones."""
+    notes = []
+    for status, what in (("missing", "render the missing goldens"),
+                         ("stale", "re-render the stale goldens (after checking the change was intended)")):
+        names = sorted({r["scene"] for r in records if r["status"] == status})
+        if names:
+            notes.append(f"To {what}: python -m reference render {' '.join(names)}")
+    return notes
+
+
 def _fmt(v, digits: int = 6):
     if v is None:
         return "\u2014"
@@ -212,6 +234,8 @@ def write_report(out_dir: Path, records: list[dict], tests: list[dict], session:
     env = _env()
     order = {p: k for k, p in enumerate(("gbuffer", "book", "pbr"))}
     records = sorted(records, key=lambda r: (r["scene"], order.get(r["pass"], 9)))
+    tests = sorted(tests, key=lambda t: t["nodeid"])        # one order, however the run was split
+    scenes = dict(sorted(scenes.items()))
     for r in records:
         r["worst_headroom"] = worst_headroom(r)
     counts = Counter(r["status"] for r in records)
