@@ -68,6 +68,10 @@ class Golden:
         return bool(self.meta)
 
 
+class GoldenError(ValueError):
+    """A golden folder whose files cannot be used; the message names the file and the fix."""
+
+
 def gbuffer_to_channels(gbuffer: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """Flatten G-buffer arrays to named (H, W) channels ("normal.X", ...)."""
     missing = set(GBUFFER_LAYOUT) - set(gbuffer)
@@ -97,7 +101,8 @@ def channels_to_gbuffer(channels: dict[str, np.ndarray]) -> dict[str, np.ndarray
 
 
 def read_golden(name: str, root: str | Path = "golden") -> Golden:
-    """Read ``root/name/`` (contract F); a missing folder gives a Golden with ``exists == False``."""
+    """Read ``root/name/`` (contract F); a missing folder gives a Golden with ``exists == False``,
+    a meta.json that is not an object with ``scene_sha256`` raises :class:`GoldenError`."""
     folder = resolve_root(root) / name
     golden = Golden(name=name, path=folder)
     meta_path = folder / "meta.json"
@@ -113,15 +118,20 @@ def read_golden(name: str, root: str | Path = "golden") -> Golden:
 
 
 def read_meta(path: Path) -> dict:
-    """``meta.json`` as a dict; a ``ValueError`` naming the file if it is not a JSON object."""
+    """``meta.json`` as a dict with a ``scene_sha256`` string; a :class:`GoldenError` (a
+    ``ValueError``) naming the file, what is wrong and the re-render otherwise."""
+    path = Path(path)
+    fix = f"re-render the golden: python -m reference render {path.parent.name}"
     try:
-        meta = json.loads(Path(path).read_bytes().decode("utf-8"))
+        meta = json.loads(path.read_bytes().decode("utf-8"))
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
-        raise ValueError(f"{path}: expected a UTF-8 JSON object, got unreadable content ({err}); "
-                         f"re-render the golden") from None
+        raise GoldenError(f"{path}: expected a UTF-8 JSON object, got unreadable content ({err}) "
+                          f"(it is not valid JSON); {fix}") from None
     if not isinstance(meta, dict):
-        raise ValueError(f"{path}: expected a JSON object, got a JSON {type(meta).__name__}; "
-                         f"re-render the golden")
+        raise GoldenError(f"{path}: expected a JSON object, got a JSON {type(meta).__name__}; {fix}")
+    if not isinstance(meta.get("scene_sha256"), str):
+        raise GoldenError(f"{path} has no scene_sha256 (the hash of the fixture it was rendered "
+                          f"from); {fix}")
     return meta
 
 

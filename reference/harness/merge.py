@@ -92,9 +92,7 @@ def merge(shard_dirs: list[Path], out_dir: Path) -> Path:
                     shutil.copytree(src, tmp / "img" / name, dirs_exist_ok=True)
         report.write_report(tmp, records, list(tests.values()), info, scenes)
         out_dir.mkdir(exist_ok=True)
-        report.clear(out_dir)
-        for entry in tmp.iterdir():
-            entry.rename(out_dir / entry.name)
+        report.publish(tmp, out_dir)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return out_dir / "index.html"

@@ -32,17 +32,20 @@ import importlib
 import json
 import math
 import os
+import re
+import shutil
 import time
 import uuid
 from collections import OrderedDict
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from impl.atomic import write_text
 from impl.scene import SceneError, read_document
 from reference import project
-from reference.goldens import scene_content_sha256
+from reference.goldens import GoldenError, scene_content_sha256
 
 from . import options, report, shard
 from .compare import compare_pass
@@ -56,6 +59,10 @@ RENDER_CACHE_SIZE = 4
 #: carry their item's user properties through pytest-xdist, so the controller tells golden
 #: tests from the others by it, wherever the scenes folder lies relative to pytest's rootdir.
 GOLDEN_PROPERTY = "golden_test"
+
+
+#: The node id of a golden test (as xdist's workers list their collection to the controller).
+GOLDEN_ID = re.compile(r"\.toml::test_golden\[[^\]]*\]$")
 
 
 def is_golden_report(report) -> bool:
@@ -110,8 +117,9 @@ def _active_harness(request) -> "Harness":
 
 @pytest.fixture
 def golden_report_dir(request) -> Path:
-    """The report folder of this session (where the browser check drops its screenshot)."""
-    return _active_harness(request).report_dir
+    """Where this session's report is being written (the browser check drops its screenshot
+    there); it replaces the report folder's previous report when the session ends."""
+    return _active_harness(request).stage_dir
 
 
 @pytest.fixture
@@ -199,6 +207,9 @@ class XdistMerge:
     def __init__(self, harness):
         self.harness = harness
 
+    def pytest_xdist_node_collection_finished(self, node, ids):
+        self.harness.collected = max(self.harness.collected, sum(map(bool, map(GOLDEN_ID.search, ids))))
+
     def pytest_testnodedown(self, node, error):
         part = getattr(node, "workeroutput", {}).get("harness_part")
         if part:
@@ -212,6 +223,10 @@ class Harness:
         self.scenes_dir = option_path(config, "scenes_dir", "harness_scenes_dir")
         self.golden_dir = option_path(config, "golden_dir", "harness_golden_dir")
         self.report_dir = option_path(config, "report_dir", "harness_report_dir")
+        # this session's report is built here and replaces the previous one only when complete
+        self.stage_dir = self.report_dir / ".incoming"
+        self.collected = 0                  # golden tests selected (for "K of N compared")
+        self.interrupted: dict | None = None
         spec = config.getoption("shard")
         try:
             self.shard = shard.parse(spec) if spec else None
@@ -304,6 +319,11 @@ class Harness:
             record["params"], record["overrides"] = policy.params, policy.overrides
             golden = self.golden(name)
             facts["golden_meta"] = dict(golden.meta) if golden.exists else None
+            broken = self._nonfinite(golden, pass_name)
+            if broken:
+                record["message"] = (f"{name} [{pass_name}]: ERROR bad golden: {broken}.\n"
+                                     f"  Re-render it: python -m reference render {name}")
+                raise GoldenFailure(record["message"])
             missing = self._missing(golden, pass_name)
             if missing:
                 record["status"] = "missing"
@@ -324,7 +344,7 @@ class Harness:
                 item.user_properties.append((f"{pass_name}.{gate['metric']}", gate["value"]))
             t = time.perf_counter()
             record["images"], record["diff_scale"] = report.write_comparison_images(
-                comp, self.report_dir, name, pass_name)
+                comp, self.stage_dir, name, pass_name)
             self.timings["report images"] += time.perf_counter() - t
             page = self.report_dir / "scenes" / f"{name}.html#{pass_name}"
             reason = stale_reason(scene, golden)
@@ -345,12 +365,38 @@ class Harness:
                 raise GoldenFailure(record["message"])
         except GoldenFailure:
             raise
+        except GoldenError as exc:                  # meta.json unreadable: names file and fix
+            record["message"] = f"{name} [{pass_name}]: ERROR bad golden: {exc}"
+            raise GoldenFailure(record["message"]) from None
+        except KeyboardInterrupt:                   # not compared: the report says "K of N"
+            del self.records[(name, pass_name)]
+            raise
         except Exception as exc:
             record["status"] = "error"
             record["message"] = f"{name} [{pass_name}]: ERROR {type(exc).__name__}: {exc}"
             raise
         finally:
             item.user_properties.append(("golden_status", record["status"]))
+
+    @staticmethod
+    def _nonfinite(golden, pass_name: str) -> str:
+        """What in the golden files of ``pass_name`` is NaN or infinite ("" if nothing); only
+        G-buffer depth may be +inf (the background)."""
+        if pass_name == "gbuffer":
+            files = {k: ("gbuffer.exr", a) for k, a in (golden.gbuffer or {}).items()}
+        else:
+            keys = ["book"] if pass_name == "book" else ["pbr", "pbr_variance"]
+            files = {k: (f"{k}.exr", getattr(golden, k)) for k in keys}
+        for key, (filename, a) in files.items():
+            if a is None or a.dtype.kind != "f":
+                continue
+            bad = np.isnan(a) | (a == -np.inf) if key == "depth" else ~np.isfinite(a)
+            count = int(bad.reshape(a.shape[0], a.shape[1], -1).any(-1).sum())
+            if count:
+                where = f" in {key}" if pass_name == "gbuffer" else ""
+                return (f"{golden.path / filename}: {count} pixels are NaN or infinite{where} "
+                        f"(a golden must be finite; only depth may be +inf, on the background)")
+        return ""
 
     @staticmethod
     def _missing(golden, pass_name: str) -> str:
@@ -401,7 +447,11 @@ class Harness:
     @pytest.hookimpl(tryfirst=True)
     def pytest_sessionstart(self, session):
         if not self.is_worker and not self.config.option.collectonly:
-            report.clear(self.report_dir)
+            shutil.rmtree(self.stage_dir, ignore_errors=True)    # left by a killed session
+            self.stage_dir.mkdir(parents=True)
+
+    def pytest_collection_finish(self, session):
+        self.collected = sum(isinstance(i, GoldenItem) for i in session.items)
 
     def _part(self) -> dict:
         return {"worker": self.worker_id, "records": list(self.records.values()),
@@ -412,7 +462,7 @@ class Harness:
         if self.config.option.collectonly:
             return
         if self.is_worker:
-            folder = self.report_dir / ".parts"
+            folder = self.stage_dir / ".parts"
             folder.mkdir(parents=True, exist_ok=True)
             part = folder / f"{self.worker_id}-{uuid.uuid4().hex[:8]}.json"
             write_text(part, json.dumps(report.json_safe(self._part())))
@@ -422,8 +472,8 @@ class Harness:
                                   for p in self.part_files if p.is_file()]
         for p in self.part_files:
             p.unlink(missing_ok=True)
-        if (self.report_dir / ".parts").is_dir() and not any((self.report_dir / ".parts").iterdir()):
-            (self.report_dir / ".parts").rmdir()
+        if (self.stage_dir / ".parts").is_dir() and not any((self.stage_dir / ".parts").iterdir()):
+            (self.stage_dir / ".parts").rmdir()
         records, scenes = [], {}
         timings = {k: 0.0 for k in self.timings}
         for part in parts:
@@ -443,13 +493,18 @@ class Harness:
                 "shard": "/".join(map(str, self.shard)) if self.shard else None,
                 "timings": timings, "notes": self.notes,
                 "empty_reason": " ".join(self.notes)}
+        if exitstatus == pytest.ExitCode.INTERRUPTED:
+            self.interrupted = info["interrupted"] = {"compared": len(records),
+                                                      "collected": max(self.collected, len(records))}
         t = time.perf_counter()
         self.records_merged, self.timings_merged = records, timings
         try:
-            self.index_path = report.write_report(self.report_dir, records,
-                                                  list(self.tests.values()), info, scenes)
+            report.write_report(self.stage_dir, records, list(self.tests.values()), info, scenes)
+            self.index_path = report.publish(self.stage_dir, self.report_dir,
+                                             partial=self.interrupted is not None)
         except Exception:          # a report bug must fail the session loudly, not hide results
             import traceback
+            shutil.rmtree(self.stage_dir, ignore_errors=True)    # the previous report stays
             self.notes.append("FAILED: writing the report raised:\n" + traceback.format_exc())
             self.index_path, failed = self.report_dir / "index.html (not written)", True
         timings["report pages"] = time.perf_counter() - t
@@ -524,6 +579,14 @@ class Harness:
                           f"{self.report_dir / 'scenes' / (r['scene'] + '.html')}#{r['pass']}")
         tr.write_line("time split (s; summed over workers): " + ", ".join(
             f"{k} {v:.2f}" for k, v in self.timings_merged.items() if not math.isnan(v)))
+        if self.interrupted:
+            previous = self.report_dir / "index.html"
+            tr.write_line(f"interrupted: {self.interrupted['compared']} of "
+                          f"{self.interrupted['collected']} golden comparisons ran; partial "
+                          f"report: {self.index_path}")
+            tr.write_line(f"the previous complete report is kept: {previous}" if previous.is_file()
+                          else "there is no previous complete report")
+            return
         tr.write_line(f"report: {self.index_path}")
 
 

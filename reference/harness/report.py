@@ -16,6 +16,7 @@ import math
 import re
 import shutil
 import time
+import urllib.parse
 from collections import Counter, defaultdict
 from pathlib import Path
 
@@ -28,7 +29,8 @@ from .compare import Comparison
 
 STATUSES = ("pass", "fail", "missing", "stale", "error")
 GENERATED = ("index.html", "chapters.html", "results.json", "scenes", "img", ".parts",
-             "browser-check.png")
+             "browser-check.png", "interrupted")
+PARTIAL = "interrupted"          # where an interrupted session's partial report goes
 PANEL_WIDTH = 256
 
 
@@ -40,6 +42,22 @@ def clear(out_dir: Path) -> None:
             shutil.rmtree(p, ignore_errors=True)
         elif p.exists():
             p.unlink()
+
+
+def publish(stage: Path, out_dir: Path, partial: bool = False) -> Path:
+    """Move a finished report from ``stage`` into ``out_dir`` (replacing what an earlier run
+    generated there), or, for an interrupted session, into ``out_dir/interrupted`` (the previous
+    complete report stays). Returns the index path."""
+    target = out_dir / PARTIAL if partial else out_dir
+    if partial:
+        shutil.rmtree(target, ignore_errors=True)
+        stage.rename(target)
+        return target / "index.html"
+    clear(out_dir)
+    for entry in stage.iterdir():
+        entry.rename(out_dir / entry.name)
+    stage.rmdir()
+    return out_dir / "index.html"
 
 
 def write_comparison_images(comp: Comparison, out_dir: Path, scene: str,
@@ -184,6 +202,7 @@ def _env():
     env.filters["fmt"] = _fmt
     env.filters["sortval"] = _sortval
     env.filters["stat"] = _stat
+    env.filters["url"] = lambda path: urllib.parse.quote(str(path))   # "a#b" -> "a%23b"
     return env
 
 
