@@ -80,9 +80,10 @@ def test_two_shards_merged_equal_one_run(project):
     add_scene(pytester, fakes, "dim", "[fake]\nbrightness = 0.2\n", golden_body="[fake]\nbrightness = 0.3\n")
     add_scene(pytester, fakes, "nogolden", "[fake]\n", golden=None)
     pytester.makepyfile(test_other="".join(f"def test_{k}():\n    assert {k} != 3\n\n" for k in range(6)))
-    single = pytester.runpytest_inprocess("--report-dir=single")
+    # child processes: three whole sessions in one worker's process are what crashed xdist once
+    single = pytester.runpytest_subprocess("--report-dir=single")
     assert single.ret == 1
-    runs = [pytester.runpytest_inprocess(f"--shard={k}/2", "--report-dir", f"shard{k}") for k in (1, 2)]
+    runs = [pytester.runpytest_subprocess(f"--shard={k}/2", "--report-dir", f"shard{k}") for k in (1, 2)]
     ran = [results_of(pytester.path / f"shard{k}") for k in (1, 2)]
     assert all(ran) and not ran[0] & ran[1] and ran[0] | ran[1] == set("abcdef") | {"dim", "nogolden"}
     assert all("deselected" in r.stdout.str() for r in runs)
