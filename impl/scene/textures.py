@@ -121,8 +121,9 @@ def read_texture(path: Path, max_pixels: int | None = None) -> np.ndarray:
     config = oiio.ImageSpec()
     config.attribute("oiio:UnassociatedAlpha", 1)
     inp = oiio.ImageInput.open(str(path), config)
-    if inp is None:
-        raise ValueError(f"cannot read image {path}: {oiio.geterror()}")
+    if inp is None:                      # one line: libpng's reasons come with newlines
+        reason = " ".join(oiio.geterror().split()) or "not a readable image"
+        raise ValueError(f"cannot read image {path}: {reason}")
     try:
         spec = inp.spec()
         if max_pixels is not None and spec.width * spec.height > max_pixels:

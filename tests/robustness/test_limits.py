@@ -3,6 +3,7 @@ rejects more than a documented limit (impl.scene.limits) with a SceneError namin
 the value asked for and the environment variable that raises it."""
 from __future__ import annotations
 
+import re
 import struct
 import zlib
 
@@ -118,6 +119,17 @@ except SceneError as err:
     line = one_clean_line(run_isolated(code, memory=2 << 30, timeout=60))   # decoding would need >= 1 GB
     assert "objects[0].material.texture" in line and "limit texture_pixels" in line, line
     assert f"{width * height}" in line and "IMPL_LIMIT_TEXTURE_PIXELS" in line, line
+
+
+@pytest.mark.parametrize("cut", [30, 0.5])
+def test_a_truncated_png_is_one_line_with_a_reason(tmp_path, cut):
+    data = png(64, 48, 3)
+    (tmp_path / "cut.png").write_bytes(data[: cut if isinstance(cut, int) else int(len(data) * cut)])
+    with pytest.raises(SceneError) as err:
+        load_scene(write_fixture(tmp_path, obj("quad", '[objects.material]\ntexture = "cut.png"\n')))
+    message = str(err.value)
+    assert "\n" not in message and "objects[0].material.texture" in message
+    assert re.search(r"cut\.png: \w", message), message          # a reason, not an empty one
 
 
 def test_a_small_png_still_loads(tmp_path):

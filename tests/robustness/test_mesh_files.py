@@ -157,3 +157,38 @@ def test_limits_are_checked_against_the_header_before_reading(tmp_path):
     with pytest.raises(MeshFileError) as err:
         read_mesh(tmp_path / "box.obj", max_faces=5)
     assert err.value.limit == "faces"
+
+
+OBJ_LAYOUTS = {
+    "plain": "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n",
+    "uv": "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n",
+    "normal": "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 -1\nf 1//1 2//1 3//1\n",
+    "all": "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvn 0 0 -1\nf 1/1/1 2/2/1 3/3/1\n",
+    "relative": "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\nv 1 1 0\nf -3 -1 -2\n",
+    "polygons": "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nf 1 2 3 4\nf 2 5 3\n",
+    "w_and_comments": "# c\no thing\nv 0 0 0 1\nv 1 0 0 1\nv 0 1 0 1\ng g\ns off\nusemtl m\nf 1 2 3\n",
+    "crlf": "v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 2 3\r\n",
+}
+
+
+@pytest.mark.parametrize("name", sorted(OBJ_LAYOUTS))
+def test_the_bulk_obj_parser_agrees_with_the_line_parser(tmp_path, name):
+    from impl.mesh import obj
+    path = tmp_path / f"{name}.obj"
+    path.write_text(OBJ_LAYOUTS[name], newline="")
+    data = path.read_bytes()
+    fast = obj._tables_fast(path, data, None, None)
+    assert fast is not None, "the usual layouts take the bulk path"
+    for a, b in zip(fast, obj._tables_by_line(path, data, None, None)):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_unusual_layouts_take_the_line_parser_and_read_the_same(tmp_path):
+    from impl.mesh import obj
+    usual, unusual = tmp_path / "a.obj", tmp_path / "b.obj"
+    usual.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    unusual.write_text("v\t0 0 0\n  v 1 0 0\nv 0 1 0\n f 1 2 3\n")
+    assert obj._tables_fast(unusual, unusual.read_bytes(), None, None) is None
+    a, b = read_mesh(usual), read_mesh(unusual)
+    np.testing.assert_array_equal(a.positions, b.positions)
+    np.testing.assert_array_equal(a.indices, b.indices)
