@@ -42,7 +42,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from impl.atomic import write_text
+from impl.atomic import WriteError, write_text
 from impl.scene import SceneError, read_document
 from reference import project
 from reference.goldens import GoldenError, scene_content_sha256
@@ -502,6 +502,9 @@ class Harness:
             report.write_report(self.stage_dir, records, list(self.tests.values()), info, scenes)
             self.index_path = report.publish(self.stage_dir, self.report_dir,
                                              partial=self.interrupted is not None)
+        except WriteError as exc:  # a full disk, a read-only folder: one line, the old pages kept
+            self.notes.append(f"FAILED: the report was not written: {exc}")
+            self.index_path, failed = self.report_dir / "index.html (not written)", True
         except Exception:          # a report bug must fail the session loudly, not hide results
             import traceback
             shutil.rmtree(self.stage_dir, ignore_errors=True)    # the previous report stays

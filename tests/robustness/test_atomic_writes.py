@@ -104,6 +104,22 @@ def test_golden_and_report_writes_on_a_full_disk_keep_the_previous_files(small_f
     assert {p.name: p.read_bytes() for p in (small_fs / "reports").iterdir() if p.is_file()} == pages
 
 
+def test_the_harness_on_a_full_report_disk_says_so_in_one_line(small_fs, tmp_path):
+    from children import run_child
+    project = tmp_path / "project"
+    (project / "scenes").mkdir(parents=True)
+    (project / "scenes" / "broken.toml").write_text("[scene\n")
+    (project / "pytest.ini").write_text(f"[pytest]\nharness_scenes_dir = scenes\nharness_report_dir = {small_fs}\n")
+    (project / "conftest.py").write_text('pytest_plugins = ["reference.harness.plugin"]\n')
+    fill(small_fs)
+    proc = run_child(["-m", "pytest", "-q", "-p", "no:cacheprovider", "scenes"], cwd=project)
+    assert proc.returncode == 1, proc.stdout[-3000:]
+    notes = [line for line in proc.stdout.splitlines() if "the report was not written" in line]
+    assert len(notes) == 1 and "No space left on device" in notes[0], proc.stdout[-3000:]
+    # no page half-written (keeping the previous report across a run is the harness's own rule)
+    assert not any(p.name.startswith(".") or p.stat().st_size == 0 for p in small_fs.rglob("*") if p.is_file())
+
+
 # ---------------------------------------------------------------- simulated failures
 def test_a_failing_rename_removes_the_temp_file_and_names_the_path(tmp_path, monkeypatch):
     target = tmp_path / "page.html"
