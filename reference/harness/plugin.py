@@ -503,6 +503,7 @@ class Harness:
             self.index_path = report.publish(self.stage_dir, self.report_dir,
                                              partial=self.interrupted is not None)
         except WriteError as exc:  # a full disk, a read-only folder: one line, the old pages kept
+            shutil.rmtree(self.stage_dir, ignore_errors=True)
             self.notes.append(f"FAILED: the report was not written: {exc}")
             self.index_path, failed = self.report_dir / "index.html (not written)", True
         except Exception:          # a report bug must fail the session loudly, not hide results

@@ -111,13 +111,14 @@ def test_the_harness_on_a_full_report_disk_says_so_in_one_line(small_fs, tmp_pat
     (project / "scenes" / "broken.toml").write_text("[scene\n")
     (project / "pytest.ini").write_text(f"[pytest]\nharness_scenes_dir = scenes\nharness_report_dir = {small_fs}\n")
     (project / "conftest.py").write_text('pytest_plugins = ["reference.harness.plugin"]\n')
+    (small_fs / "index.html").write_text("previous report")
     fill(small_fs)
     proc = run_child(["-m", "pytest", "-q", "-p", "no:cacheprovider", "scenes"], cwd=project)
     assert proc.returncode == 1, proc.stdout[-3000:]
     notes = [line for line in proc.stdout.splitlines() if "the report was not written" in line]
     assert len(notes) == 1 and "No space left on device" in notes[0], proc.stdout[-3000:]
-    # no page half-written (keeping the previous report across a run is the harness's own rule)
-    assert not any(p.name.startswith(".") or p.stat().st_size == 0 for p in small_fs.rglob("*") if p.is_file())
+    assert (small_fs / "index.html").read_text() == "previous report"
+    assert sorted(p.name for p in small_fs.iterdir()) == ["filler", "index.html"]   # no stage left
 
 
 # ---------------------------------------------------------------- simulated failures
