@@ -182,12 +182,18 @@ WRITERS = re.compile(r"\.write_(text|bytes)\(|\bopen\([^)]*['\"][wax]b?\+?['\"]|
                      r"savefig\(|imwrite\(|np\.save|json\.dump\(|shutil\.(copy|move)")
 
 
+#: writes that need no atomic helper, with the reason
+EXEMPT = {("reference/harness/merge.py", "shutil.copytree"):
+          "copies finished images into a private staging folder that is published as a whole"}
+
+
 def test_every_writer_in_impl_and_reference_goes_through_impl_atomic():
     sources = [p for d in ("impl", "reference") for p in (REPO / d).rglob("*.py")]
     assert len(sources) > 50
     offending = [f"{p.relative_to(REPO)}:{k + 1}: {line.strip()}" for p in sources
                  if p.name != "atomic.py" for k, line in enumerate(p.read_text().splitlines())
-                 if WRITERS.search(line)]
+                 if WRITERS.search(line) and not any(
+                     p.relative_to(REPO).as_posix() == f and what in line for f, what in EXEMPT)]
     assert offending == []
 
 
