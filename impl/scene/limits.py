@@ -21,6 +21,11 @@ MAX_SAMPLES = 1 << 27             # width x height x ssaa^2 (~134 M samples, abo
 MAX_ARRAY_COPIES = 10000          # objects[].array: nx * ny * nz
 MAX_NESTING = 64                  # nested arrays / tables in a fixture
 MAX_MAGNITUDE = 1e12              # |x| of every number in a fixture (squares and products stay finite)
+MAX_TREE_DEPTH = {"quadtree": 12, "octree": 8}   # visibility.max_depth: a fixed tree has 4^d / 8^d leaves (~16 M)
+MAX_BSP_DEPTH = 64                # visibility.max_depth of method = "bsp"
+MAX_PVS_RESOLUTION = 1024         # visibility.resolution: cube face size of the PVS id renders
+MAX_GRID_RING = 16                # visibility.ring
+MAX_GRID_CELLS = 1 << 24          # cells a visibility grid's cell_size may ask for over the objects
 
 
 @dataclass(frozen=True)

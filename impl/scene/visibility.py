@@ -11,12 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
+from .limits import MAX_BSP_DEPTH, MAX_GRID_RING, MAX_PVS_RESOLUTION, MAX_TREE_DEPTH
 from .schema import Checker
-
-MAX_TREE_DEPTH = {"quadtree": 12, "octree": 8}   # a fixed tree has 4^d / 8^d leaves: ~16 M at most
-MAX_BSP_DEPTH = 64
-MAX_PVS_RESOLUTION = 1024                        # cube face size of the PVS id renders
-MAX_GRID_RING = 16
 
 
 @dataclass(frozen=True)

@@ -43,6 +43,7 @@ import numpy as np
 
 from impl.geometry import aabb_bounding_sphere
 from impl.render.transform import object_rotations
+from impl.scene.limits import MAX_GRID_CELLS
 from impl.scene.schema import Checker
 from impl.scene.visibility import METHODS as METHOD_SPECS, check_rooms, parse_visibility, resolved
 
@@ -57,8 +58,6 @@ from .quadtree import Quadtree
 from .view import view_from_camera
 
 __all__ = ["Selection", "select_objects", "METHODS", "METHOD_KEYS"]
-
-MAX_GRID_CELLS = 1 << 24         # a cell_size so small that the grid would need more cells is refused
 
 # Structures are built once per objects tuple (scenes that differ only in the camera share it)
 # and method keys: {key: (objects, built)}; the objects are kept so their id stays unique.
