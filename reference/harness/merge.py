@@ -77,7 +77,7 @@ def merge(shard_dirs: list[Path], out_dir: Path) -> Path:
     info = {"finished": max(str(s.get("finished", "")) for s in sessions),
             "workers": max(int(s.get("workers", 1)) for s in sessions), "shard": None,
             "merged_shards": len(shards), "timings": timings, "notes": notes,
-            "empty_reason": " ".join(notes)}
+            "empty_reason": " ".join(notes), "history": sessions[0].get("history")}
     for r in records:
         r.pop("worst_headroom", None)           # recomputed by write_report
 

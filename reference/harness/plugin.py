@@ -47,7 +47,7 @@ from impl.scene import SceneError, read_document
 from reference import project
 from reference.goldens import GoldenError, scene_content_sha256
 
-from . import options, report, shard
+from . import history, options, report, shard
 from .compare import compare_pass
 
 #: Scenes, renders and goldens kept per worker; a scene's passes are adjacent in the
@@ -487,12 +487,16 @@ class Harness:
         deselected = max([self.deselected] + [part.get("deselected", 0) for part in parts])
         failed = self._emptiness(records, session.exitstatus, deselected)
         self.notes += report.fix_notes(records)
+        runs, history_note = history.load(self.report_dir)
+        history.annotate(records, runs)
         timings["numeric and other tests (sum of durations)"] = sum(t["duration"] for t in self.tests.values())
         timings["session wall"] = time.perf_counter() - self.t_start
         info = {"finished": time.strftime("%Y-%m-%d %H:%M:%S"), "workers": max(self.workers, 1),
                 "shard": "/".join(map(str, self.shard)) if self.shard else None,
                 "timings": timings, "notes": self.notes,
-                "empty_reason": " ".join(self.notes)}
+                "empty_reason": " ".join(self.notes),
+                "history": {"runs": len(runs), "note": history_note,
+                            "previous": runs[-1].get("time") if runs else None}}
         if exitstatus == pytest.ExitCode.INTERRUPTED:
             self.interrupted = info["interrupted"] = {"compared": len(records),
                                                       "collected": max(self.collected, len(records))}
@@ -502,6 +506,8 @@ class Harness:
             report.write_report(self.stage_dir, records, list(self.tests.values()), info, scenes)
             self.index_path = report.publish(self.stage_dir, self.report_dir,
                                              partial=self.interrupted is not None)
+            if self.interrupted is None:
+                history.append(self.report_dir, runs, records, history.git_commit(self.config.rootpath))
         except WriteError as exc:  # a full disk, a read-only folder: one line, the old pages kept
             shutil.rmtree(self.stage_dir, ignore_errors=True)
             self.notes.append(f"FAILED: the report was not written: {exc}")
@@ -579,7 +585,7 @@ class Harness:
             tr.write_line(note)
         failing = [r for r in self.records_merged if r["status"] != "pass"]
         for r in sorted(failing, key=lambda r: (r["scene"], r["pass"])):
-            tr.write_line(f"  {r['status'].upper():<7} {r['scene']} [{r['pass']}]: "
+            tr.write_line(f"  {r['status'].upper():<7} {r['scene']} [{r['pass']}]{history.label(r)}: "
                           f"{self.report_dir / 'scenes' / (r['scene'] + '.html')}#{r['pass']}")
         tr.write_line("time split (s; summed over workers): " + ", ".join(
             f"{k} {v:.2f}" for k, v in self.timings_merged.items() if not math.isnan(v)))

@@ -24,7 +24,7 @@ import numpy as np
 
 from impl.atomic import write_text
 
-from . import images
+from . import history, images
 from .compare import Comparison
 
 STATUSES = ("pass", "fail", "missing", "stale", "error")
@@ -197,11 +197,14 @@ def _sortval(v):
 
 def _env():
     import jinja2
+    import markupsafe
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(Path(__file__).parent / "templates"),
                              autoescape=True)
     env.filters["fmt"] = _fmt
     env.filters["sortval"] = _sortval
     env.filters["stat"] = _stat
+    env.filters["trend_svg"] = lambda trend: markupsafe.Markup(history.trend_svg(trend or {}))
+    env.globals["changed"] = history.changed
     env.filters["url"] = lambda path: urllib.parse.quote(str(path))   # "a#b" -> "a%23b"
     return env
 
