@@ -4,8 +4,9 @@ Two backends give the same numpy results: the JIT one (``llvm_ad_rgb``) casts al
 one call, the scalar one loops in Python (``scalar_rgb`` fallback). The first segment of
 every ray comes from ``sensor.sample_ray`` (Mitsuba's pinhole camera and its near/far clips);
 a ray that hits a surface the caller rejects (culled face, transparent object, alpha-tested
-fragment) continues from the hit, offset along the geometric normal as Mitsuba's
-``spawn_ray`` does, up to the far-clip end point of the original ray.
+fragment) continues *on the same line*: the next segment starts at ``o + s·d`` of the original
+camera ray (see :func:`trace`), so every hit, however many layers were passed, is a hit of the
+pixel-centre ray itself, up to the far-clip end point of that ray.
 """
 from __future__ import annotations
 
@@ -15,8 +16,9 @@ import numpy as np
 
 from .variant import is_jit, mitsuba
 
-# Mitsuba's RayEpsilon for float32 (Epsilon * 1500): origin offset = eps * (1 + max|p|).
-RAY_EPSILON = 2.0 ** -24 * 1500
+# A continued segment starts PASS_EPSILON * (1 + max|p|) beyond the rejected hit p, measured
+# along the ray: 64 float32 ulps (see step_past()).
+PASS_EPSILON = 2.0 ** -24 * 64
 SKIP, KEEP, STOP = 0, 1, 2     # classify(): drop and continue / record and continue / record and stop
 MAX_LAYERS = 256
 
@@ -142,26 +144,55 @@ class Trace:
     kept: list[tuple[np.ndarray, Hits]]    # (ray indices, hits) per layer
 
 
+def step_past(p: np.ndarray) -> np.ndarray:
+    """Ray distance eps_t by which a continued segment starts beyond a rejected hit at ``p``.
+
+    eps_t = PASS_EPSILON·(1 + max|p|) = 64 float32 ulps of the hit's largest coordinate, along
+    the unit ray direction (so the new origin stays on the ray's line). Why this size:
+
+    - not too small: the rejected triangle's plane is cleared by eps_t·|cos theta|, while the
+      float32 hit and the rounded origin are off by a few ulps; so for |cos theta| >= 1/8 (rays
+      up to 83 degrees from the normal) the origin is past the plane with a margin of 8x and the
+      surface cannot be hit again. Nearer grazing, a re-hit of the same triangle is possible and
+      is passed by :func:`trace`'s repeat check (each pass moves on by another eps_t).
+    - not too large: a genuine surface closer than eps_t behind the rejected one is passed
+      over. Entry and exit faces of a convex object converge at its silhouette edges, so this
+      happens for pixel centres within about eps_t of an edge, where the two depths agree to
+      ~4e-6·(1 + max|p|)/z, 25x below the harness's depth tolerance (1e-4 relative): a tie, not
+      an error. (Mitsuba's own spawn offset, RayEpsilon = 1500 ulps, skipped real exit faces at
+      such edges by up to 2e-4.)
+    """
+    return PASS_EPSILON * (1.0 + np.abs(p).max(axis=1))
+
+
 def trace(built, film: np.ndarray, classify, be=None) -> Trace:
     """Cast one ray per film position and walk along it: ``classify(hits, directions)`` returns
-    SKIP, KEEP or STOP per (valid) hit; a ray ends at its first STOP hit or on a miss."""
+    SKIP, KEEP or STOP per (valid) hit; a ray ends at its first STOP hit or on a miss.
+
+    Every segment of camera ray (o, d, maxt) is ``o + s·d`` with s in [s_k, maxt], where s_0 = 0
+    and s_{k+1} = s_k + t_k + :func:`step_past` (t_k: the rejected hit's distance within
+    segment k). The origin is always recomputed from the original o and d in float64 and
+    rounded to float32 once, so its distance from the line is at most half a float32 ulp per
+    coordinate after any number of layers (no drift), and d is the camera ray's own float32
+    direction, unchanged.
+    """
     be = be or backend(built)
     o, d, maxt = be.camera_rays(np.asarray(film, np.float64).reshape(-1, 2))
-    end = o + d * maxt[:, None]
     n = len(o)
     final, kept = Hits.empty(n), []
     active = np.arange(n)
     prev = np.full((n, 2), -1, np.int64)
-    seg_o, seg_maxt = o, maxt
+    start = np.zeros(n)                     # s_k: where the current segment starts on the ray
     for layer in range(MAX_LAYERS + 1):
         if len(active) == 0:
             break
         if layer == MAX_LAYERS:
             raise RuntimeError(f"ray walk: more than {MAX_LAYERS} rejected surfaces along one ray")
-        h = be.intersect(seg_o, d[active], seg_maxt)
+        da = d[active]
+        h = be.intersect(o[active] + start[active, None] * da, da, maxt[active] - start[active])
         action = np.full(len(active), STOP)
         if h.valid.any():
-            action[h.valid] = np.asarray(classify(h.take(h.valid), d[active][h.valid]))
+            action[h.valid] = np.asarray(classify(h.take(h.valid), da[h.valid]))
         repeat = h.valid & (h.obj == prev[active, 0]) & (h.prim == prev[active, 1])
         action[repeat] = SKIP
         stop = (action == STOP) | ~h.valid
@@ -170,12 +201,8 @@ def trace(built, film: np.ndarray, classify, be=None) -> Trace:
         if keep.any():
             kept.append((active[keep], h.take(keep)))
         go = ~stop
-        hg = h.take(go)
         idx = active[go]
-        side = np.sign(np.einsum("ij,ij->i", hg.n, d[idx]))[:, None]
-        seg_o = hg.p + hg.n * side * (RAY_EPSILON * (1.0 + np.abs(hg.p).max(axis=1)))[:, None]
-        seg_maxt = np.einsum("ij,ij->i", end[idx] - seg_o, d[idx])
-        prev[idx] = np.stack([hg.obj, hg.prim], -1)
-        alive = seg_maxt > 0
-        active, seg_o, seg_maxt = idx[alive], seg_o[alive], seg_maxt[alive]
+        start[idx] = start[idx] + h.t[go] + step_past(h.p[go])
+        prev[idx] = np.stack([h.obj[go], h.prim[go]], -1)
+        active = idx[start[idx] < maxt[idx]]
     return Trace(final, d, kept)
