@@ -150,17 +150,18 @@ def step_past(p: np.ndarray) -> np.ndarray:
     eps_t = PASS_EPSILON·(1 + max|p|) = 64 float32 ulps of the hit's largest coordinate, along
     the unit ray direction (so the new origin stays on the ray's line). Why this size:
 
-    - not too small: the rejected triangle's plane is cleared by eps_t·|cos theta|, while the
-      float32 hit and the rounded origin are off by a few ulps; so for |cos theta| >= 1/8 (rays
-      up to 83 degrees from the normal) the origin is past the plane with a margin of 8x and the
-      surface cannot be hit again. Nearer grazing, a re-hit of the same triangle is possible and
-      is passed by :func:`trace`'s repeat check (each pass moves on by another eps_t).
-    - not too large: a genuine surface closer than eps_t behind the rejected one is passed
-      over. Entry and exit faces of a convex object converge at its silhouette edges, so this
-      happens for pixel centres within about eps_t of an edge, where the two depths agree to
-      ~4e-6·(1 + max|p|)/z, 25x below the harness's depth tolerance (1e-4 relative): a tie, not
-      an error. (Mitsuba's own spawn offset, RayEpsilon = 1500 ulps, skipped real exit faces at
-      such edges by up to 2e-4.)
+    - not too small: the rejected triangle's plane is cleared by eps_t·|cos theta|, i.e. by
+      >= 8 ulps for |cos theta| >= 1/8 (rays up to 83 degrees from the normal), well above the
+      float32 error of the hit and of the once-rounded origin (1-2 ulps each), so that surface
+      is not hit again. Nearer grazing a re-hit of the same triangle is possible; :func:`trace`'s
+      repeat check passes it (and moves on by another eps_t).
+    - not too large: a genuine surface less than eps_t behind the rejected one is passed over.
+      Entry and exit faces converge at silhouette edges, so this can happen for pixel centres
+      within about eps_t of such an edge, where the two depths differ by less than eps_t/z =
+      3.8e-6·(1 + max|p|)/z (5e-6 for a hit at z = 4 near the origin), 20x below the harness's
+      depth tolerance (1e-4 relative): a tie, not an error. Mitsuba's own spawn offset
+      (RayEpsilon, 1500 ulps) is too large for this: it passed over a real exit face 2e-4
+      behind the culled entry face in ch15_backface_cull_back.
     """
     return PASS_EPSILON * (1.0 + np.abs(p).max(axis=1))
 
