@@ -19,6 +19,7 @@ from .files import file_problem
 from .limits import FIXTURE_BYTES, MAX_NESTING
 from .model import Scene
 from .objects import Context, parse_objects
+from .pbr_rules import check_lit_per_point, check_nothing_culled_in_view
 from .schema import Checker
 from .sections import (parse_ambient, parse_camera, parse_fog, parse_header, parse_image,
                        parse_light, parse_lighting, parse_pbr)
@@ -130,7 +131,8 @@ def fixture_hash(data: bytes, ctx: Context) -> str:
 def check_pbr(ck: Checker, scene: Scene) -> None:
     """A [pbr] scene must be something Mitsuba's stock integrators render as the book's Lambert
     model: no clamping, specular, fog, linear or missing distance attenuation, transparency,
-    alpha test, pattern, and no shadows (one convex object, since Mitsuba always traces shadows)."""
+    alpha test, pattern, and no shadows (one convex object, since Mitsuba always traces shadows);
+    then lit per point and nothing culled in view (:mod:`impl.scene.pbr_rules`)."""
     why = "Mitsuba's stock integrators cannot represent it"
     if scene.lighting.clamp:
         ck.fail("lighting.clamp", "clamp = false in a [pbr] scene", True,
@@ -162,6 +164,8 @@ def check_pbr(ck: Checker, scene: Scene) -> None:
         ck.fail("objects[0].mesh", "a convex mesh in a [pbr] scene", obj.mesh_kind,
                 "Use a convex shape (sphere, box, plane, ...): a concave mesh shadows itself in "
                 "Mitsuba but not in the book's model.")
+    check_lit_per_point(ck, scene)
+    check_nothing_culled_in_view(ck, scene)
 
 
 def is_convex(positions: np.ndarray, indices: np.ndarray, rel_tol: float = 1e-6) -> bool:
