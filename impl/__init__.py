@@ -34,3 +34,9 @@ regression test would fail on the printed form (see tests/chapters).
 """
 
 __version__ = "0.1.0"
+
+# Before any kernel module is imported: cached kernels are stamped with the whole package's
+# source, so a change to a helper module recompiles the kernels that inlined it.
+from impl._kernel_cache import install as _install_kernel_cache
+
+_install_kernel_cache()

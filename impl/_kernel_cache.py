@@ -1,0 +1,86 @@
+"""Numba's on-disk kernel cache, keyed on the source of the whole package.
+
+Plain ``numba.njit(cache=True)`` stamps a cached kernel with the content of the one file that
+defines it. A kernel that calls (and so inlines) a helper from another module, or reads a global
+constant of another module (numba freezes globals at compile time), keeps its old machine code
+after that other module changes: after a ``git pull`` the images are silently wrong until the
+cache is deleted. :func:`install` puts locators in front of numba's own ones that, for functions
+defined under ``impl/``, stamp the cache with a fingerprint of every ``.py`` file of the package
+(:func:`source_fingerprint`): any change to any module recompiles every cached kernel once.
+
+Where the cache lives (the same places numba uses, in numba's order of preference):
+``$NUMBA_CACHE_DIR`` when set (a CI machine can keep that folder between runs), else the
+``__pycache__`` folder next to each kernel module, else numba's user-wide cache folder.
+"""
+from __future__ import annotations
+
+import functools
+import hashlib
+from pathlib import Path
+
+from numba.core import caching
+
+PACKAGE_DIR = Path(__file__).resolve().parent
+
+
+def _numba_class(name: str):
+    """A class of numba.core.caching by its current name (older numba: with a leading ``_``)."""
+    return getattr(caching, name, None) or getattr(caching, "_" + name)
+
+
+@functools.lru_cache(maxsize=None)
+def source_fingerprint(package_dir: Path = PACKAGE_DIR) -> str:
+    """SHA-256 over the relative path and bytes of every ``.py`` file under ``package_dir``."""
+    digest = hashlib.sha256()
+    for path in sorted(package_dir.rglob("*.py")):
+        digest.update(path.relative_to(package_dir).as_posix().encode())
+        digest.update(b"\0")
+        digest.update(path.read_bytes())
+        digest.update(b"\0")
+    return digest.hexdigest()
+
+
+def _in_package(py_file: str) -> bool:
+    try:
+        return Path(py_file).resolve().is_relative_to(PACKAGE_DIR)
+    except OSError:
+        return False
+
+
+class _PackageStampMixin:
+    """A numba cache locator whose source stamp is the package's fingerprint, for impl only."""
+
+    def get_source_stamp(self):
+        return ("impl", source_fingerprint())
+
+    @classmethod
+    def from_function(cls, py_func, py_file):
+        if not _in_package(py_file):
+            return None
+        return super().from_function(py_func, py_file)
+
+
+class PackageUserProvidedLocator(_PackageStampMixin, _numba_class("UserProvidedCacheLocator")):
+    """``$NUMBA_CACHE_DIR`` (numba's ``config.CACHE_DIR``), package-stamped."""
+
+
+class PackageInTreeLocator(_PackageStampMixin, _numba_class("InTreeCacheLocator")):
+    """``__pycache__`` next to the kernel's module, package-stamped."""
+
+
+class PackageUserWideLocator(_PackageStampMixin, _numba_class("UserWideCacheLocator")):
+    """Numba's user-wide cache folder (read-only checkouts), package-stamped."""
+
+
+LOCATORS = (PackageUserProvidedLocator, PackageInTreeLocator, PackageUserWideLocator)
+
+
+def install() -> None:
+    """Put the package-stamped locators first in numba's list (idempotent).
+
+    Must run before any ``cache=True`` kernel of the package is decorated: numba picks a
+    function's locator when the decorator enables caching. ``impl/__init__.py`` calls it.
+    """
+    classes = _numba_class("CacheImpl")._locator_classes
+    missing = [cls for cls in LOCATORS if cls not in classes]
+    classes[:0] = missing
