@@ -13,99 +13,37 @@ Modules: :mod:`.ray`, :mod:`.line` (12.2), :mod:`.sphere` (12.3), :mod:`.aabb` (
 :mod:`.aabb3` (the AABB3 class, 13.20), :mod:`.batched` (many rays x triangles / boxes).
 """
 
-from .aabb import (
-    aabb_bounding_sphere,
-    aabb_center,
-    aabb_contains,
-    aabb_corners,
-    aabb_from_points,
-    aabb_is_empty,
-    aabb_radius,
-    aabb_size,
-    split_affine,
-    transform_aabb,
-)
-from .aabb3 import AABB3, intersect_aabbs, intersect_moving_aabb
-from .batched import (
-    BoxHits,
-    NearestTriangleHits,
-    TriangleHits,
-    intersect_rays_aabbs,
-    intersect_rays_triangles,
-    nearest_triangle_hits,
-)
-from .closest import (
-    closest_point_on_aabb,
-    closest_point_on_line,
-    closest_point_on_plane,
-    closest_point_on_ray,
-    closest_point_on_sphere,
-    closest_point_on_unit_ray,
-)
-from .intersect_aabb import (
-    aabb_plane_extent,
-    aabbs_intersect,
-    classify_aabb_plane,
-    intersect_moving_aabb_plane,
-    intersect_moving_aabbs,
-)
-from .intersect_lines import LineRelation, RayPair, intersect_lines_2d, intersect_rays_3d, intersect_three_planes
-from .intersect_ray import NO_INTERSECTION, intersect_ray_plane, intersect_ray_sphere, ray_triangle_intersect
-from .intersect_sphere import (
-    classify_sphere_plane,
-    intersect_moving_sphere_plane,
-    intersect_moving_spheres,
-    sphere_intersects_aabb,
-    spheres_intersect,
-)
-from .line import (
-    implicit_to_slope_intercept,
-    line_from_normal_point,
-    normalize_line,
-    perpendicular_bisector,
-    ray_to_implicit,
-    slope_intercept_to_implicit,
-)
-from .plane import best_fit_normal, best_fit_plane, plane_from_points, raw_best_fit_normal, signed_distance
-from .polygon import (
-    angle_sum,
-    concave_vertices,
-    fan_indices,
-    fan_triangles,
-    is_convex,
-    polygon_signed_area_2d,
-    triangulate_max_min_angle,
-)
-from .ray import ray_from_points, ray_from_unit, ray_point, ray_to_points, ray_to_unit
-from .sphere import (
-    bounding_sphere,
-    circle_area,
-    circle_point,
-    circle_point_at_length,
-    circumference,
-    diameter,
-    sphere_contains,
-    sphere_surface_area,
-    sphere_volume,
-)
-from .triangle import (
-    area,
-    area_base_height,
-    area_heron,
-    base_and_height,
-    barycentric_2d,
-    barycentric_3d,
-    barycentric_3d_projected,
-    centroid,
-    circumcenter,
-    circumradius,
-    from_barycentric,
-    incenter,
-    inradius,
-    perimeter,
-    signed_area_2d,
-    triangle_edges,
-)
+from impl._lazy import lazy_exports
+
+# Submodules are imported on first use of one of their names (impl._lazy).
+__getattr__, __dir__ = lazy_exports(__name__, {
+    '.aabb': ('aabb_bounding_sphere', 'aabb_center', 'aabb_contains', 'aabb_corners', 'aabb_from_points',
+        'aabb_is_empty', 'aabb_radius', 'aabb_size', 'split_affine', 'transform_aabb'),
+    '.aabb3': ('AABB3', 'intersect_aabbs', 'intersect_moving_aabb'),
+    '.batched': ('BoxHits', 'NearestTriangleHits', 'TriangleHits', 'intersect_rays_aabbs',
+        'intersect_rays_triangles', 'nearest_triangle_hits'),
+    '.closest': ('closest_point_on_aabb', 'closest_point_on_line', 'closest_point_on_plane',
+        'closest_point_on_ray', 'closest_point_on_sphere', 'closest_point_on_unit_ray'),
+    '.intersect_aabb': ('aabb_plane_extent', 'aabbs_intersect', 'classify_aabb_plane',
+        'intersect_moving_aabb_plane', 'intersect_moving_aabbs'),
+    '.intersect_lines': ('LineRelation', 'RayPair', 'intersect_lines_2d', 'intersect_rays_3d',
+        'intersect_three_planes'),
+    '.intersect_ray': ('NO_INTERSECTION', 'intersect_ray_plane', 'intersect_ray_sphere', 'ray_triangle_intersect'),
+    '.intersect_sphere': ('classify_sphere_plane', 'intersect_moving_sphere_plane', 'intersect_moving_spheres',
+        'sphere_intersects_aabb', 'spheres_intersect'),
+    '.line': ('implicit_to_slope_intercept', 'line_from_normal_point', 'normalize_line',
+        'perpendicular_bisector', 'ray_to_implicit', 'slope_intercept_to_implicit'),
+    '.plane': ('best_fit_normal', 'best_fit_plane', 'plane_from_points', 'raw_best_fit_normal',
+        'signed_distance'),
+    '.polygon': ('angle_sum', 'concave_vertices', 'fan_indices', 'fan_triangles', 'is_convex',
+        'polygon_signed_area_2d', 'triangulate_max_min_angle'),
+    '.ray': ('ray_from_points', 'ray_from_unit', 'ray_point', 'ray_to_points', 'ray_to_unit'),
+    '.sphere': ('bounding_sphere', 'circle_area', 'circle_point', 'circle_point_at_length', 'circumference',
+        'diameter', 'sphere_contains', 'sphere_surface_area', 'sphere_volume'),
+    '.triangle': ('area', 'area_base_height', 'area_heron', 'base_and_height', 'barycentric_2d',
+        'barycentric_3d', 'barycentric_3d_projected', 'centroid', 'circumcenter', 'circumradius',
+        'from_barycentric', 'incenter', 'inradius', 'perimeter', 'signed_area_2d', 'triangle_edges'),
+})
 
 __all__ = [
     "AABB3",

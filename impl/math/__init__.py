@@ -7,12 +7,16 @@ operation): ``Vector3`` (6.1), ``EulerAngles`` (11.2), ``Quaternion`` (11.3),
 ``RotationMatrix`` (11.4), ``Matrix4x3`` (11.5). Conventions: see the ``impl`` docstring.
 """
 
-from . import classify, euler, mathutil, matrix, matrix4, quaternion, transform, trig, vector
-from .euler_angles import EulerAngles
-from .matrix4x3 import Matrix4x3
-from .quaternion_class import Quaternion
-from .rotation_matrix import RotationMatrix
-from .vector3 import Vector3
+from impl._lazy import lazy_exports
+
+# Submodules are imported on first use of one of their names (impl._lazy).
+__getattr__, __dir__ = lazy_exports(__name__, {
+    '.euler_angles': ('EulerAngles',),
+    '.matrix4x3': ('Matrix4x3',),
+    '.quaternion_class': ('Quaternion',),
+    '.rotation_matrix': ('RotationMatrix',),
+    '.vector3': ('Vector3',),
+}, submodules=('classify', 'euler', 'mathutil', 'matrix', 'matrix4', 'quaternion', 'transform', 'trig', 'vector'))
 
 __all__ = [
     "classify", "euler", "mathutil", "matrix", "matrix4", "quaternion", "transform", "trig", "vector",

@@ -18,7 +18,6 @@ from dataclasses import replace
 import numpy as np
 
 from impl.math import euler, quaternion as Q
-from impl.mesh.collapse import decimate
 from impl.mesh.trimesh import TriMesh
 
 from .schema import Checker
@@ -37,6 +36,7 @@ class LodSpec:
     def level_mesh(self, k: int, mesh: TriMesh) -> TriMesh:
         """The decimated version of level k (cached: array copies share it)."""
         if k not in self._levels:
+            from impl.mesh.collapse import decimate  # only scenes with [lod] pay for it
             self._levels[k] = mesh if self.triangles[k] >= mesh.triangle_count else decimate(mesh, self.triangles[k])
         return self._levels[k]
 

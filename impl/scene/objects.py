@@ -10,7 +10,6 @@ from pathlib import Path
 import numpy as np
 
 from impl.mesh.generators import GENERATORS, triangle_count
-from impl.mesh.io import MeshFileError, read_mesh
 from impl.mesh.normals import vertex_normals
 from impl.mesh.strips import fan_to_triangles, strip_to_triangles
 from impl.mesh.trimesh import TriMesh
@@ -163,6 +162,7 @@ def build_mesh(ctx: Context, key: str, t: dict, kind: str):
         path = resolve_inside(ck, f"{key}.file", ck.require(t, key, "file", "a mesh file path",
                               'Add file = "meshes/name.ply" (or .obj).'), ctx.base, ctx.root, (".ply", ".obj"))
         ctx.use_file(path)
+        from impl.mesh.io import MeshFileError, read_mesh  # only scenes with mesh files pay for it
         try:
             mesh = read_mesh(path, max_vertices=MESH_VERTICES.value(), max_faces=MESH_FACES.value())
         except MeshFileError as err:
