@@ -2,7 +2,8 @@
 
 Vertices and normals are transformed to world space here (contract D: scale, rotate,
 translate; normals by the inverse transpose; mirrored objects get every triangle's index
-order reversed so that front faces stay the outside). The sensor reproduces the book's
+order reversed so that front faces stay the outside, and, without uvs, per-corner uvs that keep
+the listed order's barycentrics). The sensor reproduces the book's
 left-handed camera: Mitsuba's camera-local +x is image *left*, so its ``to_world`` has the
 columns (-right, up, forward, eye) -- the ``look_at`` frame mirrored by ``scale([-1, 1, 1])``.
 """
@@ -46,15 +47,29 @@ def world_mesh(obj, index: int) -> WorldMesh:
     if indices.ndim != 2 or indices.shape[1] != 3 or len(indices) == 0:
         raise ValueError(f"object {obj.name!r}: expected (F, 3) triangle indices with F > 0, "
                          f"got shape {indices.shape}")
+    normals = None if obj.normals is None else placement.normals(obj.normals)
+    uvs = None if obj.uvs is None else np.asarray(obj.uvs, np.float64)
+    if placement.mirrors and uvs is None:
+        positions, indices, normals, uvs = listed_barycentric_uvs(positions, indices, normals)
     if placement.mirrors:
         indices = indices[:, ::-1].copy()
-    normals = None if obj.normals is None else placement.normals(obj.normals)
     p0, p1, p2 = (positions[indices[:, k]] for k in range(3))
     fn = np.cross(p1 - p0, p2 - p0)
     length = np.linalg.norm(fn, axis=1, keepdims=True)
     fn = np.divide(fn, length, out=np.zeros_like(fn), where=length > 0)
-    uvs = None if obj.uvs is None else np.asarray(obj.uvs, np.float64)
     return WorldMesh(index, positions, indices, normals, uvs, fn, placement.mirrors)
+
+
+def listed_barycentric_uvs(positions, indices, normals):
+    """A mesh without uvs has uv = the barycentrics (b1, b2) of its *listed* corner order
+    (contract E). Mitsuba's uv of such a mesh is (b1, b2) of the order it is given, which for a
+    mirrored object is the reversed one: (w1, w0) instead of (w1, w2). So every triangle gets
+    its own three corners with uvs (0, 0), (1, 0), (0, 1) in listed order, whose interpolation
+    is (w1, w2) whatever the order; positions and normals are copied unchanged."""
+    corners = np.asarray(indices).reshape(-1)
+    uvs = np.tile([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]], (len(indices), 1))
+    return (positions[corners], np.arange(len(corners), dtype=np.int64).reshape(-1, 3),
+            None if normals is None else normals[corners], uvs)
 
 
 def sensor_matrix(frame: CameraFrame) -> np.ndarray:
