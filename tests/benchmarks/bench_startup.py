@@ -1,0 +1,128 @@
+"""Process start-up benchmark (not collected by pytest): ``python tests/benchmarks/bench_startup.py``.
+
+Same run, same machine, ratios only (issue 14 §1-2):
+  * warm: the process wall of ``python -m impl render`` on a small fixture (numba cache filled by
+    an untimed first run) against the wall of ``python -c "import numba"``, alternated, median
+    of ``--repeat`` runs each -- target <= 2x;
+  * cold: the process wall of the first render of a canonical fixture with an empty
+    ``NUMBA_CACHE_DIR`` (every kernel compiled), median of ``--cold`` runs;
+  * with ``--old COMMIT``: both again for that commit, checked out into a temporary git worktree,
+    measured interleaved with this tree's runs, and the ratios new / old.
+Writes tests/benchmarks/results/startup.md.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+WARM_FIXTURE = "tests/scenes/ch15_sphere_lit.toml"
+COLD_FIXTURE = "tests/scenes/ch15_teapot_phong.toml"
+
+
+def _wall(args, env, cwd) -> float:
+    start = time.perf_counter()
+    subprocess.run(args, env=env, cwd=cwd, check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
+    return time.perf_counter() - start
+
+
+class Tree:
+    """A checkout of the project whose ``impl`` a subprocess imports (PYTHONPATH)."""
+
+    def __init__(self, name: str, path: Path, work: Path):
+        self.name, self.path = name, path
+        self.cache = work / f"numba-{name}"
+        self.out = work / f"{name}.png"
+
+    def env(self, cache_dir: Path) -> dict:
+        return dict(os.environ, PYTHONPATH=str(self.path), NUMBA_CACHE_DIR=str(cache_dir))
+
+    def render(self, fixture: str, cache_dir: Path) -> float:
+        return _wall([sys.executable, "-m", "impl", "render", fixture, "-o", str(self.out)],
+                     self.env(cache_dir), self.path)
+
+    def import_numba(self) -> float:
+        return _wall([sys.executable, "-c", "import numba"], self.env(self.cache), self.path)
+
+
+def measure(trees, repeat: int, cold_runs: int, work: Path) -> dict:
+    for tree in trees:  # untimed: fills each tree's cache and its .pyc files
+        tree.render(WARM_FIXTURE, tree.cache)
+    warm = {t.name: [] for t in trees}
+    numba = {t.name: [] for t in trees}
+    for _ in range(repeat):
+        for tree in trees:
+            numba[tree.name].append(tree.import_numba())
+            warm[tree.name].append(tree.render(WARM_FIXTURE, tree.cache))
+    cold = {t.name: [] for t in trees}
+    for i in range(cold_runs):
+        for tree in trees:
+            empty = work / f"cold-{tree.name}-{i}"
+            empty.mkdir()
+            cold[tree.name].append(tree.render(COLD_FIXTURE, empty))
+            shutil.rmtree(empty, ignore_errors=True)
+    med = statistics.median
+    return {t.name: {"numba": med(numba[t.name]), "warm": med(warm[t.name]),
+                     "warm_ratio": med(w / n for w, n in zip(warm[t.name], numba[t.name])),
+                     "cold": med(cold[t.name]) if cold_runs else float("nan"),
+                     "cold_runs": cold[t.name]} for t in trees}
+
+
+def _report(results, old_commit, repeat, cold_runs, load) -> str:
+    lines = ["# Process start-up (bench_startup.py)", "",
+             f"{platform.node()}, python {platform.python_version()}, load average "
+             f"{load[0]:.1f} -> {load[1]:.1f}; medians of {repeat} warm runs (alternated with "
+             f"`python -c \"import numba\"`) and {cold_runs} cold runs per tree.", "",
+             f"Warm: `python -m impl render {WARM_FIXTURE}` on a filled cache. Cold: `python -m impl "
+             f"render {COLD_FIXTURE}` with an empty `NUMBA_CACHE_DIR` (fresh process).", "",
+             "| tree | `import numba` (s) | warm render wall (s) | warm / import numba | cold first render wall (s) |",
+             "|---|---:|---:|---:|---:|"]
+    for name, r in results.items():
+        lines.append(f"| {name} | {r['numba']:.2f} | {r['warm']:.2f} | {r['warm_ratio']:.2f} | {r['cold']:.1f} |")
+    if "old" in results:
+        new, old = results["this"], results["old"]
+        lines += ["", f"Against `{old_commit}` (measured interleaved in the same run): warm wall "
+                  f"{new['warm'] / old['warm']:.2f}x, cold first render {new['cold'] / old['cold']:.2f}x."]
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--old", help="commit to measure side by side (a temporary git worktree)")
+    parser.add_argument("--repeat", type=int, default=7, help="warm runs per tree (default 7)")
+    parser.add_argument("--cold", type=int, default=2, help="cold runs per tree (default 2)")
+    args = parser.parse_args()
+    work = Path(tempfile.mkdtemp(prefix="bench-startup-"))
+    trees = [Tree("this", ROOT, work)]
+    old_path = work / "old"
+    try:
+        if args.old:
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(old_path),
+                            args.old], check=True, capture_output=True)
+            trees.append(Tree("old", old_path, work))
+        load_before = os.getloadavg()[0]
+        results = measure(trees, args.repeat, args.cold, work)
+        text = _report(results, args.old, args.repeat, args.cold, (load_before, os.getloadavg()[0]))
+    finally:
+        if args.old and old_path.exists():
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old_path)],
+                           capture_output=True)
+        shutil.rmtree(work, ignore_errors=True)
+    print(text)
+    out = ROOT / "tests" / "benchmarks" / "results" / "startup.md"
+    tmp = out.with_suffix(".md.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, out)
+
+
+if __name__ == "__main__":
+    main()
