@@ -46,7 +46,8 @@ def main(argv=None) -> int:
 
 def _render(args) -> int:
     from impl.optional import MissingDependency
-    from impl.render import render, write_image
+    from impl.render import write_image
+    from impl.visibility.driver import render_scene
     from impl.scene import load_scene
     from impl.scene.limits import MAX_SSAA
 
@@ -68,7 +69,7 @@ def _render(args) -> int:
     print(f"rendering {scene.name}: {scene.image.width}x{scene.image.height}, "
           f"{len(scene.objects)} objects ...", file=sys.stderr, flush=True)
     try:
-        result = render(scene, ssaa=args.ssaa)
+        result = render_scene(scene, ssaa=args.ssaa)
         write_image(args.output, result, args.pass_name)
     except (ValueError, OSError, MissingDependency) as exc:   # OSError: impl.atomic.WriteError
         return _fail(" ".join(str(exc).split()))

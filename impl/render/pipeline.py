@@ -29,13 +29,8 @@ class RenderResult:
     stats: dict = field(default_factory=dict)
 
 
-def _select(scene, objects, stats):
-    if objects is None and scene.visibility.get("method"):
-        from impl.visibility import select_objects   # here: impl.visibility imports impl.render
-
-        selection = select_objects(scene)
-        stats["visibility"] = selection.stats
-        objects = selection.indices
+def _submitted(scene, objects):
+    """The fixture indices to submit, sorted: every object when ``objects`` is None."""
     if objects is None:
         return list(range(len(scene.objects)))
     order = sorted(int(i) for i in objects)
@@ -138,9 +133,9 @@ def _vertex_and_face_lighting(frame, lights, consts):
 
 def render(scene, *, ssaa: int | None = None, objects=None, gbuffer: bool = True) -> RenderResult:
     """Render a loaded ``impl.scene`` Scene (contract E). ``ssaa`` overrides ``scene.image.ssaa``
-    (N for NxN samples per pixel); ``objects`` = fixture indices to submit (default: all, or the
-    ``[visibility]`` selection of ``impl.visibility.select_objects`` when the scene asks for one);
-    ``gbuffer=False`` skips the G-buffer (``result.gbuffer`` is then empty) for colour-only use."""
+    (N for NxN samples per pixel); ``objects`` = fixture indices to submit (default: all of them;
+    a pure function of what it is given: the fixture's ``[visibility]`` table is honoured one
+    layer up, by :func:`impl.visibility.driver.render_scene`); ``gbuffer=False`` skips the G-buffer (``result.gbuffer`` is then empty) for colour-only use."""
     t0 = time.perf_counter()
     stats: dict = {}
     n_ss = scene.image.ssaa if ssaa is None else ssaa
@@ -151,7 +146,7 @@ def render(scene, *, ssaa: int | None = None, objects=None, gbuffer: bool = True
         raise ValueError(f"render: expected at most {MAX_SAMPLES} samples (width x height x ssaa^2), got "
                          f"{width} x {height} x {n_ss}^2 = {width * height * n_ss * n_ss}; lower ssaa or the "
                          f"resolution")
-    order = _select(scene, objects, stats)
+    order = _submitted(scene, objects)
 
     eye, basis, view_clip = world_to_clip(scene.camera, width, height)
     directx = scene.camera.clip_style == "directx"

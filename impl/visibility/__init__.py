@@ -5,10 +5,12 @@ accept, box-face clipping, sphere vs world planes, 16.1), :mod:`.bounds` (world 
 objects), :mod:`.grid` (16.3), :mod:`.octree` / :mod:`.quadtree` (16.4, listing 16.2, loose
 trees), :mod:`.bsp` (triangle BSP, 16.5.1), :mod:`.object_bsp` (object BSP, 16.5.2),
 :mod:`.pvs` (ID-buffer PVS, 16.6.1), :mod:`.portal` (portal rendering, 16.6.2),
-:mod:`.debug` (top-down tree maps) and :mod:`.select` (``select_objects(scene)``, driven by
-the fixture's ``[visibility]`` table, used by :func:`impl.render.render`).
+:mod:`.debug` (top-down tree maps), :mod:`.select` (``select_objects(scene)``, driven by
+the fixture's ``[visibility]`` table) and :mod:`.driver` (``render_scene(scene)``: renders what
+``select_objects`` selects with :func:`impl.render.render`).
 """
 from .bsp import TriangleBSP, build_triangle_bsp
+from .driver import render_scene
 from .frustum import classify_boxes, frustum_planes, outcodes, spheres_visible
 from .grid import Grid
 from .object_bsp import ObjectBSP
@@ -22,6 +24,6 @@ from .view import View, view_from_camera
 __all__ = [
     "METHOD_KEYS", "Grid", "ObjectBSP", "Octree", "Portal", "PortalGraph", "Quadtree",
     "Selection", "SpatialTree", "TriangleBSP", "View", "build_triangle_bsp", "classify_boxes",
-    "compute_pvs", "frustum_planes", "outcodes", "select_objects", "spheres_visible",
+    "compute_pvs", "frustum_planes", "outcodes", "render_scene", "select_objects", "spheres_visible",
     "view_from_camera",
 ]

@@ -1,7 +1,9 @@
 """Potentially visible sets by ID-buffer sampling (16.6.1).
 
 For each cell (a room: the objects' ``group``) and each sample viewpoint in it, render object IDs
-instead of colours with :func:`impl.render.render` in the 6 directions of a cube (90 degree
+instead of colours with the object-id renderer it is given (``render_ids(scene)`` -> the
+``object_id`` G-buffer of every object, see :func:`impl.visibility.select.render_object_ids`)
+in the 6 directions of a cube (90 degree
 views, so every direction from the viewpoint is covered) and collect the IDs found in the
 ``object_id`` G-buffer. The cell's own objects are implicit (always in its set).
 
@@ -22,10 +24,9 @@ CUBE_DIRECTIONS = (((1, 0, 0), (0, 1, 0)), ((-1, 0, 0), (0, 1, 0)), ((0, 0, 1), 
                    ((0, 0, -1), (0, 1, 0)), ((0, 1, 0), (0, 0, 1)), ((0, -1, 0), (0, 0, 1)))
 
 
-def sample_ids(scene, viewpoint, resolution: int = 64) -> set[int]:
-    """Object indices (0-based) seen from ``viewpoint`` in any direction (cube of ID renders)."""
-    from impl.render import render
-
+def sample_ids(scene, viewpoint, render_ids, resolution: int = 64) -> set[int]:
+    """Object indices (0-based) seen from ``viewpoint`` in any direction (cube of ID renders
+    made by ``render_ids(scene)``, which returns the 1-based object ids, 0 = background)."""
     found: set[int] = set()
     eye = np.asarray(viewpoint, float)
     image = dataclasses.replace(scene.image, width=int(resolution), height=int(resolution), ssaa=1)
@@ -34,15 +35,15 @@ def sample_ids(scene, viewpoint, resolution: int = 64) -> set[int]:
                                      up=np.asarray(up, float), orientation=None, fov_x=90.0,
                                      pixel_aspect=1.0)
         probe = dataclasses.replace(scene, camera=camera, image=image, visibility={})
-        ids = render(probe, objects=range(len(scene.objects))).gbuffer["object_id"]
+        ids = render_ids(probe)
         found.update(int(i) - 1 for i in np.unique(ids) if i > 0)
     return found
 
 
-def compute_pvs(scene, viewpoints: dict, resolution: int = 64) -> dict[str, np.ndarray]:
+def compute_pvs(scene, viewpoints: dict, render_ids, resolution: int = 64) -> dict[str, np.ndarray]:
     """PVS of each cell: ``{room: sorted object indices}`` = the room's own objects, every object
-    seen from the room's sample ``viewpoints[room]`` (lists of points), and the transparent
-    objects."""
+    seen from the room's sample ``viewpoints[room]`` (lists of points) in the ID renders of
+    ``render_ids`` (see :func:`sample_ids`), and the transparent objects."""
     groups = [obj.group for obj in scene.objects]
     transparent = {k for k, obj in enumerate(scene.objects) if obj.material.opacity < 1.0}
     pvs = {}
@@ -53,6 +54,6 @@ def compute_pvs(scene, viewpoints: dict, resolution: int = 64) -> dict[str, np.n
         points = np.asarray(points, float).reshape(-1, 3)
         seen = {k for k, g in enumerate(groups) if g == room} | transparent
         for point in points:
-            seen |= sample_ids(scene, point, resolution)
+            seen |= sample_ids(scene, point, render_ids, resolution)
         pvs[room] = np.array(sorted(seen), int)
     return pvs

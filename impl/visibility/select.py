@@ -42,6 +42,7 @@ from typing import Callable
 import numpy as np
 
 from impl.geometry import aabb_bounding_sphere
+from impl.render import render
 from impl.render.transform import object_rotations
 from impl.scene.limits import MAX_GRID_CELLS
 from impl.scene.schema import Checker
@@ -92,6 +93,11 @@ class Frame:
         box_min, box_max = self.built["box_min"], self.built["box_max"]
         return candidates[boxes_visible(self.view, box_min[candidates], box_max[candidates],
                                         self.params["exact_clipping"])]
+
+
+def render_object_ids(scene) -> np.ndarray:
+    """The ``object_id`` G-buffer of every object of ``scene`` (PVS's ID renders, 16.6.1)."""
+    return render(scene).gbuffer["object_id"]
 
 
 # -- the methods: build (camera-independent, memoised) and query (per frame) -------------------------
@@ -167,7 +173,7 @@ def _bsp(f: Frame):
 
 
 def _build_pvs(scene, p, box_min, box_max) -> dict:
-    return {"pvs": compute_pvs(scene, p["viewpoints"], int(p["resolution"])),
+    return {"pvs": compute_pvs(scene, p["viewpoints"], render_object_ids, int(p["resolution"])),
             "graph": PortalGraph([o.group for o in scene.objects], box_min, box_max, [])}
 
 

@@ -90,7 +90,7 @@ def pytest_addoption(parser):
     parser.addini("harness_scene_loader", "module:function loading a fixture",
                   default="impl.scene:load_scene")
     parser.addini("harness_renderer", "module:function rendering a Scene (contract E)",
-                  default="impl.render:render")
+                  default="impl.visibility.driver:render_scene")
     parser.addini("harness_golden_reader", "module:function reading a golden (contract F)",
                   default="reference.goldens:read_golden")
 

@@ -27,7 +27,7 @@ import numpy as np
 from impl.mesh.generators import box, teapot
 from impl.render import render
 from impl.scene import load_scene
-from impl.visibility import ObjectBSP, Octree, Quadtree, build_triangle_bsp, select_objects
+from impl.visibility import ObjectBSP, Octree, Quadtree, build_triangle_bsp, render_scene, select_objects
 from impl.visibility.frustum import boxes_visible, frustum_corners
 from impl.visibility.grid import Grid
 from impl.visibility.view import view_from_camera
@@ -80,8 +80,8 @@ def section_frames(base, sizes_full, sizes_culled):
     for n in sorted(set(sizes_full) | set(sizes_culled)):
         scene = city_scene(base, n)
         select_objects(scene)                                    # build the grid once (static city)
-        culled = render(scene)
-        t_culled = best_of(lambda: render(scene), 3)
+        culled = render_scene(scene)
+        t_culled = best_of(lambda: render_scene(scene), 3)
         row = {"n": len(scene.objects), "culled": t_culled, "submitted": culled.stats["objects_submitted"],
                "query": culled.stats["visibility"]["query_s"],
                # a copy of the objects tuple is a new city for the memo: the grid is rebuilt

@@ -310,8 +310,9 @@ def test_object_selection_and_ids_are_fixture_ids():
         render(make_scene(objs, width=4096, height=4096), ssaa=8)
 
 
-def test_visibility_hook_is_called_when_the_scene_asks(monkeypatch):
-    import impl.visibility as vis
+def test_visibility_driver_selects_when_the_scene_asks_and_render_never_does(monkeypatch):
+    import impl.visibility.driver as vis
+    from impl.visibility import render_scene
 
     class Selection:
         def __init__(self, indices, stats):
@@ -325,12 +326,13 @@ def test_visibility_hook_is_called_when_the_scene_asks(monkeypatch):
 
     monkeypatch.setattr(vis, "select_objects", select_objects, raising=False)
     objs = [quad_object(-2, -2, -1, -1, 3.0), quad_object(1, 1, 2, 2, 3.0)]
-    res = render(make_scene(objs, visibility={"method": "frustum"}))
+    res = render_scene(make_scene(objs, visibility={"method": "frustum"}))
     assert len(calls) == 1 and res.stats["visibility"] == {"method": "frustum", "culled": 1}
     assert set(np.unique(res.gbuffer["object_id"])) == {0, 1}
-    # explicit objects bypass the hook; scenes without a method never call it
-    render(make_scene(objs, visibility={"method": "frustum"}), objects=[1])
-    render(make_scene(objs))
+    # render itself is a pure function of the objects it is given: it never selects
+    whole = render(make_scene(objs, visibility={"method": "frustum"}))
+    assert set(np.unique(whole.gbuffer["object_id"])) == {0, 1, 2} and "visibility" not in whole.stats
+    render_scene(make_scene(objs))    # scenes without a method never call the selection
     assert len(calls) == 1
 
 

@@ -19,7 +19,9 @@ from impl.visibility.bounds import object_boxes, object_rotations, world_vertice
 from impl.visibility.debug import bsp_region_map
 from impl.visibility.frustum import ACCEPTED, CLIPPED, CLIPPED_AWAY, REJECTED
 from impl.visibility.object_bsp import ObjectBSP
+from impl.visibility.driver import render_scene
 from impl.visibility.pvs import sample_ids
+from impl.visibility.select import render_object_ids
 from impl.visibility.quadtree import Quadtree
 
 SCENES = Path(__file__).resolve().parents[1] / "scenes"
@@ -38,7 +40,7 @@ def with_camera(sc, position, target):
 
 
 def assert_same_image(sc):
-    culled = render(sc)
+    culled = render_scene(sc)
     full = render(sc, objects=range(len(sc.objects)))
     np.testing.assert_array_equal(culled.color, full.color)
     for key in ("object_id", "depth", "triangle_id"):
@@ -290,7 +292,7 @@ def test_pvs_contains_what_is_seen_from_its_viewpoints():
     groups = [o.group for o in sc.objects]
     own = {k for k, g in enumerate(groups) if g == "bedroom1"}
     for point in sc.visibility["viewpoints"]["bedroom1"]:
-        cube = sample_ids(sc, point, resolution=64)
+        cube = sample_ids(sc, point, render_object_ids, resolution=64)
         assert own & cube and not {k for k, g in enumerate(groups) if g == "kitchen"} & cube
         for target in ([0, 0, 5], [0, 0, -5], [5, 0, 0], [-5, 0, 0]):
             view = with_camera(sc, point, np.asarray(point) + np.asarray(target, float))
