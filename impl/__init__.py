@@ -23,6 +23,20 @@ Screen / texture       Screen origin top-left, +y down; pixel centres at (i + 0.
                        Texture uv origin top-left (v = 0 is the top row, 15.6).
 Images                 ``(H, W, C)`` float arrays, linear RGB, row 0 = top.
 Depth buffer           Cleared to "infinitely far"; smaller camera z wins (15.5).
+Placement              An object's vertices: ``p_world = (p_model * scale) @ R + position``,
+                       R the object->world rotation of its heading-pitch-bank (eq. 10.22) or
+                       quaternion (eq. 10.23); normals by ``diag(1/scale) @ R``, renormalised.
+Mirroring              A placement with det < 0 (an odd number of negative scales) reverses
+                       each triangle's index order, so front faces stay the outside.
+Vertex normals         A mesh without normals is drawn faceted: every triangle corner gets
+                       the face normal (as Mitsuba's face normals).
+Camera                 Rows right, up, forward of the camera->world rotation. Look-at:
+                       forward = normalize(target - eye), right = normalize(up x forward),
+                       up' = forward x right; or heading-pitch-bank (eq. 10.22).
+Blending               alpha = opacity x texture alpha; transparent objects (alpha < 1) are
+                       composited in fixture order, ``c = alpha src + (1 - alpha) dst``.
+Render result          ``color``, the G-buffer channels and ``stats`` of
+                       :mod:`impl.scene.results` (shared with ``reference``).
 Batching               Every math function takes arrays of any leading shape, broadcasts, and
                        keeps float32 as float32; the book's classes wrap those functions.
 Errors                 A miss is a result (``t = inf``, a mask), never an exception; malformed

@@ -1,6 +1,6 @@
 """The book's standard lighting model, fog and shading frequencies (15.4, eq. 15.7-15.18),
-evaluated in numpy on surface points -- written from the book and contract D, independently
-of ``impl.render``.
+evaluated in numpy on surface points -- written from the book and the impl/__init__.py conventions,
+independently of ``impl.render``.
 
 c = sum_j i_j·cone_j·(max(n·l_j, 0)·s_diff (*) m_diff + spec_j·s_spec (*) m_spec) + g_amb (*) m_diff,
 spec_j = max(n·h, 0)^m_gls (Blinn, eq. 15.9-15.10) or max(v·r, 0)^m_gls (Phong, eq. 15.8),

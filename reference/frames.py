@@ -44,7 +44,7 @@ class ObjectPlacement:
 
     @property
     def mirrors(self) -> bool:
-        """det < 0: the world-space winding is reversed (contract D)."""
+        """det < 0: the world-space winding is reversed (impl/__init__.py conventions)."""
         return bool(np.linalg.det(self.linear) < 0.0)
 
     def points(self, p: np.ndarray) -> np.ndarray:
@@ -57,7 +57,8 @@ class ObjectPlacement:
 
 
 def object_placement(obj) -> ObjectPlacement:
-    """Scale, then rotate (Euler object->world or quaternion), then translate (contract D)."""
+    """Scale, then rotate (Euler object->world or quaternion), then translate (impl/__init__.py
+    conventions)."""
     if obj.quaternion is not None:
         rot = quaternion_matrix(obj.quaternion)
     elif obj.orientation is not None:

@@ -1,6 +1,8 @@
-"""Golden images on disk (contract F): layout, atomic writing, reading and staleness.
+"""Golden images on disk: the one definition of the golden file layout (:data:`GOLDEN_FILES`),
+atomic writing, reading and staleness.
 
-``golden/NAME/`` holds ``gbuffer.exr`` (the G-buffer keys of contract E as float32 channels),
+``golden/NAME/`` holds ``gbuffer.exr`` (the channels of
+:data:`impl.scene.results.GBUFFER_CHANNELS` as float32 EXR channels ``depth``, ``normal.X``, ...),
 ``book.exr`` (RGB), for ``[pbr]`` scenes ``pbr.exr`` (mean) and ``pbr_variance.exr`` (per-pixel
 variance of ONE sample: the standard error of the mean is ``sqrt(var / spp)``), ``preview.png``
 and ``meta.json``. A golden is *stale* when ``meta.json``'s ``scene_sha256`` differs from the
@@ -28,22 +30,26 @@ from pathlib import Path
 import numpy as np
 
 from impl.atomic import WriteError, write_text
+from impl.scene.results import GBUFFER_CHANNELS
 
 from .exr import read_exr, read_rgb_exr, write_exr, write_png, write_rgb_exr
 
 FORMAT_VERSION = 1
 
-# G-buffer key -> (EXR channel suffixes, dtype); ids are stored as exact float32 integers.
+# G-buffer channel -> (EXR channel suffixes, dtype); ids are stored as exact float32 integers.
 GBUFFER_LAYOUT: dict[str, tuple[tuple[str, ...], type]] = {
-    "depth": ((), np.float32),
-    "normal": (("X", "Y", "Z"), np.float32),
-    "geo_normal": (("X", "Y", "Z"), np.float32),
-    "uv": (("U", "V"), np.float32),
-    "object_id": ((), np.int32),
-    "triangle_id": ((), np.int32),
-    "albedo": (("R", "G", "B"), np.float32),
-}
+    name: (ch.components, ch.dtype) for name, ch in GBUFFER_CHANNELS.items()}
 IMAGE_FILES = {"book": "book.exr", "pbr": "pbr.exr", "pbr_variance": "pbr_variance.exr"}
+#: Every file of ``golden/NAME/`` and what it holds (the golden file layout).
+GOLDEN_FILES = {
+    "gbuffer.exr": "the gbuffer pass: GBUFFER_LAYOUT channels at the pixel centres",
+    IMAGE_FILES["book"]: "the book pass: RGB, the book's shading on Mitsuba's hits, NxN-averaged",
+    IMAGE_FILES["pbr"]: "the pbr pass ([pbr] fixtures only): RGB mean of Mitsuba's integrator",
+    IMAGE_FILES["pbr_variance"]: "the pbr pass: per-pixel variance of one sample",
+    "preview.png": "8-bit preview of the book pass",
+    "meta.json": "the fixture's hashes (scene_sha256, scene_content_sha256), Mitsuba/drjit "
+                 "versions, variant, sampler, spp, filter, resolution, command, timings, passes",
+}
 
 
 def resolve_root(root: str | Path = "golden") -> Path:
@@ -88,7 +94,7 @@ def gbuffer_to_channels(gbuffer: dict[str, np.ndarray]) -> dict[str, np.ndarray]
 
 
 def channels_to_gbuffer(channels: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """Inverse of :func:`gbuffer_to_channels`, with contract E's dtypes."""
+    """Inverse of :func:`gbuffer_to_channels`, with the channels' dtypes."""
     out = {}
     for key, (suffixes, dtype) in GBUFFER_LAYOUT.items():
         names = [key] if not suffixes else [f"{key}.{s}" for s in suffixes]
@@ -101,8 +107,9 @@ def channels_to_gbuffer(channels: dict[str, np.ndarray]) -> dict[str, np.ndarray
 
 
 def read_golden(name: str, root: str | Path = "golden") -> Golden:
-    """Read ``root/name/`` (contract F); a missing folder gives a Golden with ``exists == False``,
-    a meta.json that is not an object with ``scene_sha256`` raises :class:`GoldenError`."""
+    """Read ``root/name/`` (see :data:`GOLDEN_FILES`); a missing folder gives a Golden with
+    ``exists == False``, a meta.json that is not an object with ``scene_sha256`` raises
+    :class:`GoldenError`."""
     folder = resolve_root(root) / name
     golden = Golden(name=name, path=folder)
     meta_path = folder / "meta.json"

@@ -1,6 +1,6 @@
 """A loaded ``impl.scene.Scene`` -> a Mitsuba 3 scene of the same triangles.
 
-Vertices and normals are transformed to world space here (contract D: scale, rotate,
+Vertices and normals are transformed to world space here (the placement row of the impl/__init__.py conventions: scale, rotate,
 translate; normals by the inverse transpose; mirrored objects get every triangle's index
 order reversed so that front faces stay the outside, and, without uvs, per-corner uvs that keep
 the listed order's barycentrics). The sensor reproduces the book's

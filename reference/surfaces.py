@@ -1,5 +1,6 @@
-"""Which surfaces a ray stops at (contract D/E): culling by the object's cull mode judged
-from the geometric normal against the ray, the alpha test, and transparent objects."""
+"""Which surfaces a ray stops at (impl/__init__.py conventions, impl.scene.results): culling
+by the object's cull mode judged from the geometric normal against the ray, the alpha test,
+and transparent objects."""
 from __future__ import annotations
 
 import numpy as np

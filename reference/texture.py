@@ -1,4 +1,4 @@
-"""Texture lookups (15.6, contract D), in numpy: uv origin top-left (v = 0 is row 0), and the
+"""Texture lookups (15.6, the impl/__init__.py conventions), in numpy: uv origin top-left (v = 0 is row 0), and the
 barycentric tiling pattern of fig. 12.20.
 
 nearest: texel (floor(u·W), floor(v·H)); bilinear: at uv·res - 0.5 with texel centres at
@@ -67,7 +67,7 @@ def barycentric_pattern(triangle: np.ndarray, p: np.ndarray) -> np.ndarray:
 
 def material_albedo_alpha(material, uv: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """m_diff (*) (texture RGB at uv, or the barycentric pattern at world points p) and
-    alpha = opacity · texture alpha (contract D)."""
+    alpha = opacity · texture alpha (the blending row of the impl/__init__.py conventions)."""
     diffuse = np.asarray(material.diffuse, np.float64)
     n = uv.shape[:-1]
     tex = material.texture

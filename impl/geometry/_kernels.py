@@ -9,7 +9,7 @@ import math
 
 from numba import njit
 
-# Culling modes of the ray-triangle kernels (contract D: "back" draws front faces only).
+# Culling modes of the ray-triangle kernels ("back" draws front faces only, as in the renderer: 15.9.1).
 CULL_BACK = 0  # the book: front faces only (clockwise seen from the ray origin)
 CULL_FRONT = 1  # back faces only
 CULL_NONE = 2  # both sides

@@ -4,7 +4,7 @@
     from impl.render import render, write_image
     result = render(load_scene("tests/scenes/ch15_teapot_phong.toml"), ssaa=2)
     result.color                  # (H, W, 3) float32 linear RGB
-    result.gbuffer["depth"]       # camera-space z, inf on the background (contract E keys)
+    result.gbuffer["depth"]       # camera-space z, inf on the background (impl.scene.results)
     write_image("teapot.exr", result, "normal")
 
 Modules: ``camera`` (15.1-15.2 window, pixel aspect, zoom/fov, view matrix), ``transform``

@@ -50,9 +50,9 @@ def zoom_xy(fov_x_deg: float, width: int, height: int, pix_aspect: float = 1.0) 
 
 def camera_basis(camera) -> tuple[np.ndarray, np.ndarray]:
     """(eye, R): the camera position and the 3x3 camera object->world rotation whose rows are
-    right, up, forward (contract D). Look-at: forward = normalize(target - eye),
-    right = normalize(up x forward), up' = forward x right. Euler: eq. 10.22 from the fixture's
-    heading/pitch/bank in degrees."""
+    right, up, forward (the camera row of the impl/__init__.py conventions). Look-at:
+    forward = normalize(target - eye), right = normalize(up x forward), up' = forward x right.
+    Euler: eq. 10.22 from the fixture's heading/pitch/bank in degrees."""
     eye = np.asarray(camera.position, dtype=np.float64)
     if camera.orientation is not None:
         h, p, b = np.radians(np.asarray(camera.orientation, dtype=np.float64))

@@ -1,10 +1,10 @@
 """Backface culling (15.9.1).
 
-Screen space (what the pipeline uses): with y down, a triangle is clockwise, hence front-facing,
-iff its signed area ``(x1-x0)(y2-y0) - (x2-x0)(y1-y0)`` is positive. The book's y-up formula
-(12.20) gives the opposite sign. Modes: "back" keeps front faces, "front" (reverse) keeps back
-faces, "none" keeps both; objects placed with a mirroring transform have their index order
-reversed beforehand (contract D), so this test stays right under mirroring.
+Screen space (what the pipeline uses): with y down, a triangle is clockwise, hence front-facing, iff
+its signed area ``(x1-x0)(y2-y0) - (x2-x0)(y1-y0)`` is positive. The book's y-up formula (12.20)
+gives the opposite sign. Modes: "back" keeps front faces, "front" (reverse) keeps back faces, "none"
+keeps both; objects placed with a mirroring transform have their index order reversed beforehand
+(the mirroring row of the impl/__init__.py conventions), so this test stays right under mirroring.
 
 The 3D test (before projection) is given for comparison: back-facing iff n . (p - eye) > 0 for
 any vertex p of the triangle. Looking only at the sign of the camera-space normal's z is wrong

@@ -1,8 +1,8 @@
 """One frame's submitted objects packed into flat arrays for the compiled kernels (15.3.1,
-contract D): every object's vertices placed model -> world -> clip in one compiled pass, the
-triangles re-indexed into the joint vertex array (winding reversed for mirroring placements),
-objects without vertex normals detached (every corner its own vertex with the face normal), and
-the per-object material tables.
+the placement and mirroring rows of the impl/__init__.py conventions): every object's vertices
+placed model -> world -> clip in one compiled pass, the triangles re-indexed into the joint vertex
+array (winding reversed for mirroring placements), objects without vertex normals detached (every
+corner its own vertex with the face normal), and the per-object material tables.
 
 Nothing here loops over triangles or vertices in Python; the per-object work is a few list
 comprehensions, so scenes of many small objects stay cheap. The placements of a scene's objects
@@ -151,7 +151,8 @@ def pack_frame_geometry(scene, order, view_clip) -> Frame:
 
 def _detach(detach, world, normals, uvs, clip, tris, tri_obj, tri_offset, n_tri, v_start, n_vert):
     """Objects without vertex normals: every triangle corner becomes its own vertex carrying
-    the face normal (contract D); the other objects' vertices are kept, in object order."""
+    the face normal (impl/__init__.py conventions, "Vertex normals"); the other objects' vertices
+    are kept, in object order."""
     source, new_count = [], n_vert.copy()
     for o in range(len(detach)):
         if detach[o]:

@@ -2,7 +2,8 @@
 (15.3, 15.8.1; packed by :mod:`impl.render.frame`), per-object culling, clipping and
 rasterisation (15.9-15.10), vertex / centroid lighting of what was drawn, deferred shading of
 the opaque samples, then the transparent objects forward-shaded and blended in fixture order,
-NxN supersampling resolved with a box filter, and the G-buffer at pixel centres (contract E).
+NxN supersampling resolved with a box filter, and the G-buffer at pixel centres (the channels of
+:data:`impl.scene.results.GBUFFER_CHANNELS`).
 """
 from __future__ import annotations
 
@@ -19,11 +20,13 @@ from impl.render.pattern import BARYCENTRIC_COLOURS
 from impl.render.raster import O_SHADING, O_SHININESS, rasterize
 from impl.render.shading import pack_frame, pack_lights, shade_points
 from impl.scene.limits import MAX_SAMPLES, MAX_SSAA
+from impl.scene.results import GBUFFER_CHANNELS
 
 
 @dataclass
 class RenderResult:
-    """``color`` (H, W, 3) float32 linear; ``gbuffer`` (contract E keys); ``stats``."""
+    """``color`` (H, W, 3) float32 linear; ``gbuffer`` {channel: array} and ``stats`` as defined
+    in :mod:`impl.scene.results`."""
     color: np.ndarray
     gbuffer: dict[str, np.ndarray]
     stats: dict = field(default_factory=dict)
@@ -82,22 +85,16 @@ def _shade(frame, lit, frags, color, blend, gbuf=None, dense_buf=None):
 
 
 class _GBuffer:
-    """Flat per-sample G-buffer arrays written by the fragment kernel (contract E)."""
+    """Flat per-sample arrays of the G-buffer channels (:data:`impl.scene.results.GBUFFER_CHANNELS`)
+    written by the fragment kernel; every sample is written by a dense pass of the kernel."""
 
-    def __init__(self, n):  # every sample is written by a dense pass of the kernel
-        self.depth = np.empty(n, np.float32)
-        self.object_id, self.triangle_id = np.empty(n, np.int32), np.empty(n, np.int32)
-        self.normal, self.geo_normal = np.empty((n, 3), np.float32), np.empty((n, 3), np.float32)
-        self.uv, self.albedo = np.empty((n, 2), np.float32), np.empty((n, 3), np.float32)
+    def __init__(self, n):
+        for name, ch in GBUFFER_CHANNELS.items():
+            setattr(self, name, np.empty((n,) + ch.shape(1, 1)[2:], ch.dtype))
 
     def as_dict(self, height, width):
-        return {"depth": self.depth.reshape(height, width),
-                "normal": self.normal.reshape(height, width, 3),
-                "geo_normal": self.geo_normal.reshape(height, width, 3),
-                "uv": self.uv.reshape(height, width, 2),
-                "object_id": self.object_id.reshape(height, width),
-                "triangle_id": self.triangle_id.reshape(height, width),
-                "albedo": self.albedo.reshape(height, width, 3)}
+        return {name: getattr(self, name).reshape(ch.shape(height, width))
+                for name, ch in GBUFFER_CHANNELS.items()}
 
 
 def _vertex_and_face_lighting(frame, lights, consts):
@@ -132,7 +129,7 @@ def _vertex_and_face_lighting(frame, lights, consts):
 
 
 def render(scene, *, ssaa: int | None = None, objects=None, gbuffer: bool = True) -> RenderResult:
-    """Render a loaded ``impl.scene`` Scene (contract E). ``ssaa`` overrides ``scene.image.ssaa``
+    """Render a loaded ``impl.scene`` Scene into a :class:`RenderResult`. ``ssaa`` overrides ``scene.image.ssaa``
     (N for NxN samples per pixel); ``objects`` = fixture indices to submit (default: all of them;
     a pure function of what it is given: the fixture's ``[visibility]`` table is honoured one
     layer up, by :func:`impl.visibility.driver.render_scene`); ``gbuffer=False`` skips the G-buffer (``result.gbuffer`` is then empty) for colour-only use."""

@@ -1,4 +1,5 @@
-"""Model->world placement of a scene object (15.3.1, contract D):
+"""Model->world placement of a scene object (15.3.1, the placement row of the impl/__init__.py
+conventions):
 ``p_world = (p_model * scale) @ R + position`` with R the object->world rotation from
 heading-pitch-bank (eq. 10.22) or from a quaternion (eq. 10.23); normals by the inverse
 transpose ``diag(1/scale) @ R``; a mirroring placement (det < 0) flips the triangle winding.
@@ -48,7 +49,7 @@ class Placements:
     transpose ``diag(1/scale) @ R`` (for a similarity just ``diag(sign(scale)) @ R``: the normals
     only rotate and stay unit), ``renormalise`` where it is not a similarity, ``mirrored`` where
     ``det(diag(scale) @ R) < 0`` (the caller reverses those triangles' index order so that front
-    faces stay the outside, contract D)."""
+    faces stay the outside: the mirroring row of the impl/__init__.py conventions)."""
     linear: np.ndarray          # (N, 3, 3)
     translation: np.ndarray     # (N, 3)
     normal_matrix: np.ndarray   # (N, 3, 3)

@@ -25,7 +25,7 @@ from .schema import Checker
 from .sections import parse_orientation
 from .textures import BUILTINS, TexturePixelsError, builtin, read_texture
 
-GENERATOR_NAMES = tuple(sorted(GENERATORS))     # contract A: box, cone, ..., torus
+GENERATOR_NAMES = tuple(sorted(GENERATORS))     # the fixture format's mesh names: box, cone, ..., torus
 INLINE_KINDS = ("triangles", "strip", "fan")
 MESH_KINDS = GENERATOR_NAMES + ("file",) + INLINE_KINDS
 

@@ -1,8 +1,8 @@
 """World-space bounding volumes of scene objects (12.4, 16.1).
 
-An object's world vertices are ``p_world = (p_model * scale) @ R + position`` (contract D),
-so its AABB is the box of its transformed vertices (exact, unlike re-boxing a model-space box,
-12.4.4), and its bounding sphere is centred on the box centre.
+An object's world vertices are ``p_world = (p_model * scale) @ R + position`` (the placement row of
+the impl/__init__.py conventions), so its AABB is the box of its transformed vertices (exact, unlike
+re-boxing a model-space box, 12.4.4), and its bounding sphere is centred on the box centre.
 """
 from __future__ import annotations
 

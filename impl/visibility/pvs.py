@@ -7,9 +7,9 @@ in the 6 directions of a cube (90 degree
 views, so every direction from the viewpoint is covered) and collect the IDs found in the
 ``object_id`` G-buffer. The cell's own objects are implicit (always in its set).
 
-Imperfect by nature (16.6.1): a viewpoint not sampled, or an object thinner than a sample pixel,
-can be missed. Transparent objects never enter the ID buffer (contract E), so they are always
-kept.
+Imperfect by nature (16.6.1): a viewpoint not sampled, or an object thinner than a sample pixel, can
+be missed. Transparent objects never enter the ID buffer
+(:data:`impl.scene.results.GBUFFER_CHANNELS`), so they are always kept.
 """
 from __future__ import annotations
 

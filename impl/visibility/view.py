@@ -1,10 +1,10 @@
 """The viewer of a visibility query: camera basis, world->clip matrix and screen mapping.
 
-The matrices are the renderer's own (:mod:`impl.render.camera`, :mod:`impl.render.clip`), so
-culling sees exactly the frustum the rasteriser clips against: contract D's camera basis, the
-book's row-vector perspective matrix (15.3.3, eq. 15.4 / 15.5) with zoom_x = 1/tan(fov_x/2) and
-zoom_y = zoom_x * (W/H) * pixel_aspect (corrected 15.2.4), and the corrected eq. 15.6 screen
-mapping (y down, origin top-left).
+The matrices are the renderer's own (:mod:`impl.render.camera`, :mod:`impl.render.clip`), so culling
+sees exactly the frustum the rasteriser clips against: the camera basis of the impl/__init__.py
+conventions, the book's row-vector perspective matrix (15.3.3, eq. 15.4 / 15.5) with zoom_x =
+1/tan(fov_x/2) and zoom_y = zoom_x * (W/H) * pixel_aspect (corrected 15.2.4), and the corrected eq.
+15.6 screen mapping (y down, origin top-left).
 """
 from __future__ import annotations
 

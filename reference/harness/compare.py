@@ -20,13 +20,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from reference.goldens import GBUFFER_LAYOUT
+from impl.scene.results import GBUFFER_CHANNELS
 
 from . import options
 from .options import NEAR_THRESHOLD_HEADROOM, Policy
 from .ties import Ties, find_ties, subsample_ties
 
-GBUFFER_KEYS = tuple(GBUFFER_LAYOUT)        # contract E's keys, as the goldens store them
+GBUFFER_KEYS = tuple(GBUFFER_CHANNELS)      # impl.scene.results: the channels both sides give
 
 
 class ComparisonError(ValueError):
@@ -313,9 +313,9 @@ def pass_ties(pass_name: str, impl, golden, scene=None, ssaa: int = 1,
 def compare_pass(pass_name: str, policy: Policy, impl, golden, *, ssaa: int = 1,
                  spp: int | None = None, dof: int | None = None, flip: bool = True,
                  scene=None) -> Comparison:
-    """Compare one pass. ``impl`` has ``color`` and ``gbuffer`` (contract E); ``golden`` has
-    ``gbuffer``, ``book``, ``pbr``, ``pbr_variance`` (contract F). With the loaded ``scene``
-    edge and texel ties are told as well as surface ties (:mod:`.ties`)."""
+    """Compare one pass. ``impl`` has ``color`` and ``gbuffer`` (:mod:`impl.scene.results`);
+    ``golden`` has ``gbuffer``, ``book``, ``pbr``, ``pbr_variance`` (:mod:`reference.goldens`).
+    With the loaded ``scene`` edge and texel ties are told as well as surface ties (:mod:`.ties`)."""
     p = policy.params
     if pass_name == "gbuffer":
         ties = pass_ties("gbuffer", impl, golden, scene, gbuffer_params=p)

@@ -20,7 +20,7 @@ ini file's folder (pytest's rootdir without one).
   found no fixture, or whose golden tests produced no comparison record, fails. Deselecting
   every golden test on purpose (``-k``, or running only ``tests/chapters``) does not fail; the
   terminal summary says that nothing was compared.
-* Render statistics (contract E ``stats``, with ``stats["visibility"]`` of a ``[visibility]``
+* Render statistics (``stats``, keys :data:`impl.scene.results.RENDER_STATS`, with ``stats["visibility"]`` of a ``[visibility]``
   fixture) are kept per scene (``scenes[NAME]["render"]`` of results.json) and shown on the
   scene page and, as the culled share, on the index.
 * xdist: every worker writes ``<report dir>/.parts/<worker>-<id>.json``; the controller merges
@@ -89,9 +89,9 @@ def pytest_addoption(parser):
     parser.addini("harness_report_dir", "report folder (default reports)", default="")
     parser.addini("harness_scene_loader", "module:function loading a fixture",
                   default="impl.scene:load_scene")
-    parser.addini("harness_renderer", "module:function rendering a Scene (contract E)",
+    parser.addini("harness_renderer", "module:function rendering a Scene (result: impl.scene.results)",
                   default="impl.visibility.driver:render_scene")
-    parser.addini("harness_golden_reader", "module:function reading a golden (contract F)",
+    parser.addini("harness_golden_reader", "module:function reading a golden (layout: reference.goldens)",
                   default="reference.goldens:read_golden")
 
 

@@ -158,10 +158,11 @@ def _stat(v) -> str:
 
 
 def render_facts(stats: dict, scene) -> dict:
-    """What the report keeps of one impl render: its ``stats`` (contract E: objects and
-    triangles submitted, triangles drawn, ``timings_ms`` and, for a ``[visibility]`` fixture,
-    ``visibility`` = the statistics of ``impl.visibility.select_objects``, chapter 16) plus the
-    fixture's totals ``objects_total`` / ``triangles_total``; JSON-safe."""
+    """What the report keeps of one impl render: its ``stats`` (the keys of
+    :data:`impl.scene.results.RENDER_STATS`: objects and triangles submitted, triangles drawn,
+    ``timings_ms`` and, for a ``[visibility]`` fixture, ``visibility`` = the statistics of
+    ``impl.visibility.select_objects``, chapter 16) plus the fixture's totals ``objects_total`` /
+    ``triangles_total``; JSON-safe."""
     objects = getattr(scene, "objects", None)
     facts = dict(stats or {})
     if objects is not None:

@@ -1,1 +1,1 @@
-"""The three golden passes (DESIGN.md "Goldens"): ``gbuffer``, ``book`` and ``pbr``."""
+"""The three golden passes (docs/ARCHITECTURE.md, "Goldens"; files: reference.goldens.GOLDEN_FILES): ``gbuffer``, ``book`` and ``pbr``."""

@@ -3,8 +3,8 @@
 (samples at pixel + ((k + 0.5)/N, (l + 0.5)/N)), then box-averaged (15.10).
 
 Transparent objects (opacity < 1) are composited in fixture order over the opaque surface
-behind them, ``c = α·src + (1 - α)·dst`` (contract D); background samples get the
-background colour, unfogged.
+behind them, ``c = α·src + (1 - α)·dst`` (the blending row of the impl/__init__.py
+conventions); background samples get the background colour, unfogged.
 """
 from __future__ import annotations
 

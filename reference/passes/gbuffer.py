@@ -1,4 +1,5 @@
-"""The ``gbuffer`` pass: one Mitsuba ray through each pixel centre (contract E).
+"""The ``gbuffer`` pass: one Mitsuba ray through each pixel centre, giving the channels of
+:data:`impl.scene.results.GBUFFER_CHANNELS` (their dtypes and background values).
 
 Culled faces, alpha-tested fragments and transparent objects are passed through; depth is
 camera z ``(p - eye)·forward`` (not Mitsuba's ``si.t``, which starts at the near plane).
@@ -6,6 +7,8 @@ camera z ``(p - eye)·forward`` (not Mitsuba's ``si.t``, which starts at the nea
 from __future__ import annotations
 
 import numpy as np
+
+from impl.scene.results import GBUFFER_CHANNELS
 
 from ..raycast import film_positions, trace
 from ..surfaces import classifier
@@ -22,15 +25,7 @@ def render_gbuffer(scene, built, be=None) -> dict[str, np.ndarray]:
         sel = hits.obj == k
         albedo[sel], _ = material_albedo_alpha(scene.objects[k].material, hits.uv[sel],
                                                hits.p[sel])
-    z = np.where(valid, built.camera.camera_z(hits.p), np.inf)
-    zero = ~valid[:, None]
-    out = {
-        "depth": z.astype(np.float32),
-        "normal": np.where(zero, 0.0, hits.sh_n).astype(np.float32),
-        "geo_normal": np.where(zero, 0.0, hits.n).astype(np.float32),
-        "uv": np.where(zero, 0.0, hits.uv).astype(np.float32),
-        "object_id": np.where(valid, hits.obj + 1, 0).astype(np.int32),
-        "triangle_id": np.where(valid, hits.prim, -1).astype(np.int32),
-        "albedo": np.where(zero, 0.0, albedo).astype(np.float32),
-    }
-    return {k: v.reshape((h, w) + v.shape[1:]) for k, v in out.items()}
+    surface = {"depth": built.camera.camera_z(hits.p), "normal": hits.sh_n, "geo_normal": hits.n,
+               "uv": hits.uv, "object_id": hits.obj + 1, "triangle_id": hits.prim, "albedo": albedo}
+    return {name: np.where(valid[:, None] if ch.components else valid, surface[name], ch.background)
+            .astype(ch.dtype).reshape(ch.shape(h, w)) for name, ch in GBUFFER_CHANNELS.items()}

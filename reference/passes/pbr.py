@@ -3,7 +3,7 @@
 Emitters are scaled by pi so that Mitsuba's ``rho/pi·E·cos`` means the book's
 ``max(n·l, 0)·s_diff (*) m_diff``: directional ``irradiance = pi·colour``, point and spot
 ``intensity = pi·colour`` (inverse-square, the only falloff Mitsuba has), spot
-``cutoff_angle = falloff``, ``beam_width = hotspot`` (linear in angle, as contract D); the
+``cutoff_angle = falloff``, ``beam_width = hotspot`` (linear in angle, as impl.render.shading.spot_cone); the
 ambient term ``g_amb (*) m_diff`` is a ``constant`` emitter of radiance ``g_amb`` (a Lambert
 surface under uniform radiance L reflects rho·L where the hemisphere is unoccluded, i.e. on
 convex objects).

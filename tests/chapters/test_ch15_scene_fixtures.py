@@ -1,6 +1,6 @@
 """The canonical fixtures show what they claim: computed values match impl.math, paired
 fixtures differ only in the one setting they compare, and the geometry of each scene has the
-property its comment states (checked by projecting with contract D's camera, in test code)."""
+property its comment states (checked by projecting with the camera basis of the impl/__init__.py conventions, in test code)."""
 from __future__ import annotations
 
 import copy

@@ -1,5 +1,5 @@
 """Metric self-tests on tiny synthetic images: the harness's metrics must mean what they say
-before any renderer is judged by them (harness-anchors.md, goal 15)."""
+before any renderer is judged by them."""
 import math
 import sys
 from types import SimpleNamespace

@@ -1,6 +1,6 @@
 """Negative controls: deliberately wrong impl renders of real fixtures, compared against their
 real Mitsuba goldens with the default policies, must be rejected by every pass that can see
-the perturbation (harness-anchors.md, goal 9: the tolerances are not vacuous). The
+the perturbation (the tolerances are not vacuous). The
 unperturbed render must pass, so each rejection is due to the perturbation alone.
 
 Which passes can see what: the G-buffer holds geometry, uv and albedo but no lighting, so a

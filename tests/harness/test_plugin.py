@@ -59,7 +59,7 @@ FAKES = textwrap.dedent('''
         if scene.fake.get("raise"):
             raise RuntimeError("renderer exploded")
         result = picture(scene.fake)
-        result.stats = scene.fake.get("stats", {})      # [fake.stats]: contract E's stats
+        result.stats = scene.fake.get("stats", {})      # [fake.stats]: impl.scene.results.RENDER_STATS
         return result
 ''')
 

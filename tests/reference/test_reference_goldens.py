@@ -1,4 +1,4 @@
-"""Golden files: contract F layout and meta.json, staleness, atomic writes, the CLI (--check),
+"""Golden files: the layout of reference.goldens.GOLDEN_FILES and meta.json, staleness, atomic writes, the CLI (--check),
 and the scalar_rgb fallback (in a subprocess: the variant is chosen once per process)."""
 import dataclasses
 import json

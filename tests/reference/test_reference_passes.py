@@ -147,7 +147,7 @@ def test_culling_modes_choose_the_faces_seen_and_continue_the_ray():
 
 
 def test_mirrored_object_keeps_its_outside_front_facing():
-    """scale x = -1 reverses the winding (contract D): back-face culling still shows the outside
+    """scale x = -1 reverses the winding (impl/__init__.py conventions): back-face culling still shows the outside
     (the nearest faces, as with no culling), front-face culling the inside."""
     depth = {cull: passes(cube_scene(cull, scale=(-1, 1, 1), name=f"mirror_{cull}"))[0]["depth"]
              for cull in ("back", "front", "none")}
