@@ -16,6 +16,8 @@ CLIP_STYLES = ("opengl", "directx")
 
 # Outcode bits (eq. 15.3); a triangle whose three codes AND to non-zero is trivially outside.
 LEFT, RIGHT, BOTTOM, TOP, NEAR, FAR = 1, 2, 4, 8, 16, 32
+#: the outcode of a non-finite point: every bit set, outside everything
+NON_FINITE = LEFT | RIGHT | BOTTOM | TOP | NEAR | FAR
 
 
 def clip_matrix(zoom_x: float, zoom_y: float, near: float, far: float,
@@ -43,14 +45,14 @@ def outcodes(clip: np.ndarray, style: str = "opengl") -> np.ndarray:
     near_dist = z if style == "directx" else z + w
     code = ((x < -w) * LEFT | (x > w) * RIGHT | (y < -w) * BOTTOM | (y > w) * TOP
             | (near_dist < 0) * NEAR | (z > w) * FAR).astype(np.int32)
-    return np.where(np.all(np.isfinite(clip), axis=-1), code, np.int32(63)).astype(np.int32)
+    return np.where(np.all(np.isfinite(clip), axis=-1), code, np.int32(NON_FINITE)).astype(np.int32)
 
 
 @njit(cache=True, error_model="numpy")
 def outcode(x, y, z, w, directx):
     """Eq. 15.3 outcode of one clip-space point (the compiled twin of ``outcodes``)."""
     if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z) and math.isfinite(w)):
-        return 63
+        return NON_FINITE
     code = 0
     if x < -w:
         code |= LEFT

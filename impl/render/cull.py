@@ -14,7 +14,9 @@ from __future__ import annotations
 
 import numpy as np
 
-CULL_MODES = {"none": 0, "back": 1, "front": 2}
+from impl.render.layout import CULL_MODES
+
+__all__ = ["CULL_MODES", "is_backfacing_3d", "keep_screen", "screen_signed_area"]
 
 
 def screen_signed_area(screen) -> np.ndarray:

@@ -18,121 +18,152 @@ import math
 import numpy as np
 from numba import njit
 
+from impl.render.layout import (F_BACKGROUND, F_CLAMP, F_FOG, F_FOG_MODE, FLAT, GOURAUD, O_DIFFUSE,
+                                O_HAS_UV, O_MIRRORED, O_OPACITY, O_PATTERN, O_SHADING, O_SHININESS,
+                                O_SPECULAR, O_TEX, PHONG, SHADING_MODES)
 from impl.render.pattern import pattern_rgb
-from impl.render.raster import (O_DIFFUSE, O_HAS_UV, O_MIRRORED, O_OPACITY, O_PATTERN, O_SHADING,
-                                O_SHININESS, O_SPECULAR, O_TEX)
-from impl.render.shading import F_BACKGROUND, F_CLAMP, F_FOG, F_FOG_MODE, fog_at, lighting
+from impl.render.shading import fog_at, lighting
 from impl.render.texture import sample_rgba
 
-FLAT, GOURAUD, PHONG = 0, 1, 2
-SHADING_MODES = {"flat": FLAT, "gouraud": GOURAUD, "phong": PHONG}
+__all__ = ["FLAT", "GOURAUD", "PHONG", "SHADING_MODES", "shade_fragments", "shade_samples_threaded"]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def write_background(k, color, frame, want_g, gbuf):
+    """Sample k saw no triangle: the background colour and the background G-buffer values."""
+    for c in range(3):
+        color[k, c] = frame[F_BACKGROUND + c]
+    if want_g:
+        gbuf.depth[k] = np.inf
+        gbuf.object_id[k] = 0
+        gbuf.triangle_id[k] = -1
+        for c in range(3):
+            gbuf.normal[k, c] = 0.0
+            gbuf.geo_normal[k, c] = 0.0
+            gbuf.albedo[k, c] = 0.0
+        gbuf.uv[k, 0] = 0.0
+        gbuf.uv[k, 1] = 0.0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def shade_fragment(s, t, b1, b2, target, geometry, materials, lit, rgba, vd, vs):
+    """Shade the fragment of triangle ``t`` at barycentrics (1 - b1 - b2, b1, b2) into sample s
+    of ``target`` (a ShadeTarget: blended over the colour there when it blends, its G-buffer
+    too when it wants one); ``rgba``, ``vd``, ``vs``: scratch of 4, 3 and 3."""
+    color, blend, want_g, gbuf = target.color, target.blend, target.want_g, target.gbuf
+    positions, normals, uvs, obj_int, obj_f = (geometry.positions, geometry.normals, geometry.uvs,
+                                               materials.obj_int, materials.obj_f)
+    frame = lit.frame
+    fog_on = frame[F_FOG_MODE] != 0.0
+    obj = geometry.tri_obj[t]
+    b0 = 1.0 - b1 - b2
+    ia, ib, ic = geometry.tris[t, 0], geometry.tris[t, 1], geometry.tris[t, 2]
+    mode = obj_int[obj, O_SHADING]
+    tex = obj_int[obj, O_TEX]
+    patterned = obj_int[obj, O_PATTERN] != 0
+    # only what this fragment needs is gathered (Gouraud without texture or G-buffer needs
+    # neither the position nor the uv)
+    px0 = py0 = pz0 = px = py = pz = 0.0
+    if mode != GOURAUD or want_g or patterned:
+        px0, py0, pz0 = positions[ia, 0], positions[ia, 1], positions[ia, 2]
+        px = b0 * px0 + b1 * positions[ib, 0] + b2 * positions[ic, 0]
+        py = b0 * py0 + b1 * positions[ib, 1] + b2 * positions[ic, 1]
+        pz = b0 * pz0 + b1 * positions[ib, 2] + b2 * positions[ic, 2]
+    u = v = 0.0
+    if tex >= 0 or want_g:
+        if obj_int[obj, O_HAS_UV] != 0:
+            u = b0 * uvs[ia, 0] + b1 * uvs[ib, 0] + b2 * uvs[ic, 0]
+            v = b0 * uvs[ia, 1] + b1 * uvs[ib, 1] + b2 * uvs[ic, 1]
+        elif obj_int[obj, O_MIRRORED] != 0:  # barycentrics of the listed (unreversed) order
+            u, v = b2, b1
+        else:
+            u, v = b1, b2
+    alpha = obj_f[obj, O_OPACITY]
+    if tex >= 0:
+        sample_rgba(materials.texels, materials.tex_info, tex, u, v, rgba)
+        alpha *= rgba[3]
+    elif patterned:
+        pattern_rgb(materials.patterns, obj, px, py, pz, materials.pattern_colours, rgba)
+    nx = ny = nz = 0.0
+    if mode == PHONG or want_g:
+        nx = b0 * normals[ia, 0] + b1 * normals[ib, 0] + b2 * normals[ic, 0]
+        ny = b0 * normals[ia, 1] + b1 * normals[ib, 1] + b2 * normals[ic, 1]
+        nz = b0 * normals[ia, 2] + b1 * normals[ib, 2] + b2 * normals[ic, 2]
+        nlen = math.sqrt(nx * nx + ny * ny + nz * nz)
+        if nlen > 0.0:
+            nx, ny, nz = nx / nlen, ny / nlen, nz / nlen
+    if mode == FLAT:
+        for c in range(3):
+            vd[c] = lit.face_diff[t, c]
+            vs[c] = lit.face_spec[t, c]
+        fog = fog_at(px, py, pz, frame) if fog_on else 0.0
+    elif mode == GOURAUD:
+        for c in range(3):
+            vd[c] = b0 * lit.vert_diff[ia, c] + b1 * lit.vert_diff[ib, c] + b2 * lit.vert_diff[ic, c]
+            vs[c] = b0 * lit.vert_spec[ia, c] + b1 * lit.vert_spec[ib, c] + b2 * lit.vert_spec[ic, c]
+        fog = b0 * lit.vert_fog[ia] + b1 * lit.vert_fog[ib] + b2 * lit.vert_fog[ic] if fog_on else 0.0
+    else:
+        lighting(px, py, pz, nx, ny, nz, obj_f[obj, O_SHININESS], lit.lights, frame, vd, vs)
+        fog = fog_at(px, py, pz, frame) if fog_on else 0.0
+    for c in range(3):
+        m_diff = obj_f[obj, O_DIFFUSE + c] * (rgba[c] if tex >= 0 or patterned else 1.0)
+        lit_c = vd[c] * m_diff + vs[c] * obj_f[obj, O_SPECULAR + c]
+        lit_c += fog * (frame[F_FOG + c] - lit_c)
+        if frame[F_CLAMP] != 0.0:
+            lit_c = min(1.0, max(0.0, lit_c))
+        color[s, c] = alpha * lit_c + (1.0 - alpha) * color[s, c] if blend else lit_c
+        if want_g:
+            gbuf.albedo[s, c] = m_diff
+    if want_g:
+        gbuf.depth[s] = target.depth[s]
+        gbuf.object_id[s] = gbuf.obj_ids[obj]
+        gbuf.triangle_id[s] = t - gbuf.tri_offset[obj]
+        gbuf.normal[s, 0], gbuf.normal[s, 1], gbuf.normal[s, 2] = nx, ny, nz
+        gbuf.uv[s, 0], gbuf.uv[s, 1] = u, v
+        ex, ey, ez = positions[ib, 0] - px0, positions[ib, 1] - py0, positions[ib, 2] - pz0
+        fx, fy, fz = positions[ic, 0] - px0, positions[ic, 1] - py0, positions[ic, 2] - pz0
+        gx, gy, gz = ey * fz - ez * fy, ez * fx - ex * fz, ex * fy - ey * fx
+        glen = math.sqrt(gx * gx + gy * gy + gz * gz)
+        if not glen > 0.0:
+            glen = np.inf
+        gbuf.geo_normal[s, 0], gbuf.geo_normal[s, 1], gbuf.geo_normal[s, 2] = gx / glen, gy / glen, gz / glen
+
+
+@njit(cache=True, error_model="numpy", nogil=True, _nrt=False)
+def shade_range(k0, k1, frags, target, geometry, materials, lit, scratch):
+    """Fragments k0 <= k < k1 of ``frags``: see :func:`shade_fragments`; ``scratch`` = (rgba (4,)
+    filled with 1, vd (3,), vs (3,)). Compiled without reference counting (it allocates
+    nothing): the arrays of the named tuples are read in the loop without atomic increments."""
+    rgba, vd, vs = scratch
+    for k in range(k0, k1):
+        t = frags.tri[k]
+        if t < 0:
+            if target.dense:
+                write_background(k, target.color, lit.frame, target.want_g, target.gbuf)
+            continue
+        s = k if target.dense else frags.sample[k]
+        shade_fragment(s, t, frags.b1[k], frags.b2[k], target, geometry, materials, lit, rgba, vd, vs)
 
 
 @njit(cache=True, error_model="numpy")
-def shade_fragments(dense, frag_sample, frag_tri, frag_b1, frag_b2, blend, color, tris, tri_obj,
-                    positions, normals, uvs, face_diff, face_spec, vert_diff, vert_spec, vert_fog,
-                    obj_int, obj_f, texels, tex_info, patterns, pattern_colours, lights, frame,
-                    want_g, depth, obj_ids, tri_offset, g_depth, g_object_id, g_triangle_id,
-                    g_normal, g_geo, g_uv, g_albedo):
-    """Shade fragment k (triangle ``frag_tri[k]``, barycentrics (1 - b1 - b2, b1, b2)) into
-    ``color[s]``, s = ``frag_sample[k]`` (or s = k when ``dense``: the fragment arrays are then
-    the flattened sample buffers, and samples with triangle -1 get the background colour and
-    the background G-buffer values); blend (over what is there) when ``blend``. With ``want_g``
-    also write the G-buffer at s: camera z from ``depth``,
-    (object id ``obj_ids[object]``, triangle id - ``tri_offset[object]``), shading normal,
-    geometric normal, uv and albedo."""
-    rgba = np.ones(4)
-    vd = np.empty(3)
-    vs = np.empty(3)
-    fog_on = frame[F_FOG_MODE] != 0.0
-    for k in range(frag_tri.shape[0]):
-        t = frag_tri[k]
-        if t < 0:
-            if dense:
-                for c in range(3):
-                    color[k, c] = frame[F_BACKGROUND + c]
-                if want_g:
-                    g_depth[k] = np.inf
-                    g_object_id[k] = 0
-                    g_triangle_id[k] = -1
-                    for c in range(3):
-                        g_normal[k, c] = 0.0
-                        g_geo[k, c] = 0.0
-                        g_albedo[k, c] = 0.0
-                    g_uv[k, 0] = 0.0
-                    g_uv[k, 1] = 0.0
-            continue
-        s = k if dense else frag_sample[k]
-        obj = tri_obj[t]
-        b1, b2 = frag_b1[k], frag_b2[k]
-        b0 = 1.0 - b1 - b2
-        ia, ib, ic = tris[t, 0], tris[t, 1], tris[t, 2]
-        mode = obj_int[obj, O_SHADING]
-        tex = obj_int[obj, O_TEX]
-        patterned = obj_int[obj, O_PATTERN] != 0
-        # only what this fragment needs is gathered (Gouraud without texture or G-buffer needs
-        # neither the position nor the uv)
-        px0 = py0 = pz0 = px = py = pz = 0.0
-        if mode != GOURAUD or want_g or patterned:
-            px0, py0, pz0 = positions[ia, 0], positions[ia, 1], positions[ia, 2]
-            px = b0 * px0 + b1 * positions[ib, 0] + b2 * positions[ic, 0]
-            py = b0 * py0 + b1 * positions[ib, 1] + b2 * positions[ic, 1]
-            pz = b0 * pz0 + b1 * positions[ib, 2] + b2 * positions[ic, 2]
-        u = v = 0.0
-        if tex >= 0 or want_g:
-            if obj_int[obj, O_HAS_UV] != 0:
-                u = b0 * uvs[ia, 0] + b1 * uvs[ib, 0] + b2 * uvs[ic, 0]
-                v = b0 * uvs[ia, 1] + b1 * uvs[ib, 1] + b2 * uvs[ic, 1]
-            elif obj_int[obj, O_MIRRORED] != 0:  # barycentrics of the listed (unreversed) order
-                u, v = b2, b1
-            else:
-                u, v = b1, b2
-        alpha = obj_f[obj, O_OPACITY]
-        if tex >= 0:
-            sample_rgba(texels, tex_info, tex, u, v, rgba)
-            alpha *= rgba[3]
-        elif patterned:
-            pattern_rgb(patterns, obj, px, py, pz, pattern_colours, rgba)
-        nx = ny = nz = 0.0
-        if mode == PHONG or want_g:
-            nx = b0 * normals[ia, 0] + b1 * normals[ib, 0] + b2 * normals[ic, 0]
-            ny = b0 * normals[ia, 1] + b1 * normals[ib, 1] + b2 * normals[ic, 1]
-            nz = b0 * normals[ia, 2] + b1 * normals[ib, 2] + b2 * normals[ic, 2]
-            nlen = math.sqrt(nx * nx + ny * ny + nz * nz)
-            if nlen > 0.0:
-                nx, ny, nz = nx / nlen, ny / nlen, nz / nlen
-        if mode == FLAT:
-            for c in range(3):
-                vd[c] = face_diff[t, c]
-                vs[c] = face_spec[t, c]
-            fog = fog_at(px, py, pz, frame) if fog_on else 0.0
-        elif mode == GOURAUD:
-            for c in range(3):
-                vd[c] = b0 * vert_diff[ia, c] + b1 * vert_diff[ib, c] + b2 * vert_diff[ic, c]
-                vs[c] = b0 * vert_spec[ia, c] + b1 * vert_spec[ib, c] + b2 * vert_spec[ic, c]
-            fog = b0 * vert_fog[ia] + b1 * vert_fog[ib] + b2 * vert_fog[ic] if fog_on else 0.0
-        else:
-            lighting(px, py, pz, nx, ny, nz, obj_f[obj, O_SHININESS], lights, frame, vd, vs)
-            fog = fog_at(px, py, pz, frame) if fog_on else 0.0
-        for c in range(3):
-            m_diff = obj_f[obj, O_DIFFUSE + c] * (rgba[c] if tex >= 0 or patterned else 1.0)
-            lit = vd[c] * m_diff + vs[c] * obj_f[obj, O_SPECULAR + c]
-            lit += fog * (frame[F_FOG + c] - lit)
-            if frame[F_CLAMP] != 0.0:
-                lit = min(1.0, max(0.0, lit))
-            color[s, c] = alpha * lit + (1.0 - alpha) * color[s, c] if blend else lit
-            if want_g:
-                g_albedo[s, c] = m_diff
-        if want_g:
-            g_depth[s] = depth[s]
-            g_object_id[s] = obj_ids[obj]
-            g_triangle_id[s] = t - tri_offset[obj]
-            g_normal[s, 0], g_normal[s, 1], g_normal[s, 2] = nx, ny, nz
-            g_uv[s, 0], g_uv[s, 1] = u, v
-            ex, ey, ez = positions[ib, 0] - px0, positions[ib, 1] - py0, positions[ib, 2] - pz0
-            fx, fy, fz = positions[ic, 0] - px0, positions[ic, 1] - py0, positions[ic, 2] - pz0
-            gx, gy, gz = ey * fz - ez * fy, ez * fx - ex * fz, ex * fy - ey * fx
-            glen = math.sqrt(gx * gx + gy * gy + gz * gz)
-            if not glen > 0.0:
-                glen = np.inf
-            g_geo[s, 0], g_geo[s, 1], g_geo[s, 2] = gx / glen, gy / glen, gz / glen
+def shade_fragments(frags, target, geometry, materials, lit):
+    """Shade fragment k (triangle ``frags.tri[k]``, barycentrics (1 - b1 - b2, b1, b2)) into
+    ``target.color[s]``, s = ``frags.sample[k]`` (or s = k when ``target.dense``: the fragments
+    are then the flattened sample buffers, and samples with triangle -1 get the background
+    colour and the background G-buffer values); blend (over what is there) when
+    ``target.blend``. With ``target.want_g`` also write the G-buffer ``target.gbuf`` at s:
+    camera z from ``target.depth``, object id, triangle id, shading normal, geometric normal,
+    uv and albedo."""
+    shade_range(0, frags.tri.shape[0], frags, target, geometry, materials, lit,
+                (np.ones(4), np.empty(3), np.empty(3)))
+
+
+
+def shade_samples_threaded(frags, target, geometry, materials, lit, pool, threads):
+    """:func:`shade_fragments` of a dense, non-blending pass split into runs of samples shaded
+    by ``threads`` threads of ``pool``; every sample is shaded by the same code from the same
+    inputs, so the result is bit-identical to the single-threaded pass."""
+    n, runs = frags.tri.shape[0], 4 * threads
+    parts = [(c * n // runs, (c + 1) * n // runs) for c in range(runs)]
+    list(pool.map(lambda p: shade_range(p[0], p[1], frags, target, geometry, materials, lit,
+                                        (np.ones(4), np.empty(3), np.empty(3))), parts))

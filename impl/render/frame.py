@@ -17,12 +17,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from impl.mesh.normals import face_normals
-from impl.render.cull import CULL_MODES
-from impl.render.fragment import SHADING_MODES
-from impl.render.pattern import barycentric_affine
-from impl.render.raster import (O_CULL, O_CUTOFF, O_DIFFUSE, O_HAS_UV, O_MIRRORED, O_OPACITY,
-                                O_PATTERN, O_SHADING, O_SHININESS, O_SPECULAR, O_TEX,
-                                OBJ_FLOAT_COLUMNS, OBJ_INT_COLUMNS)
+from impl.render.layout import (CULL_MODES, O_CULL, O_CUTOFF, O_DIFFUSE, O_HAS_UV, O_MIRRORED,
+                                O_OPACITY, O_PATTERN, O_SHADING, O_SHININESS, O_SPECULAR, O_TEX,
+                                OBJ_FLOAT_COLUMNS, OBJ_INT_COLUMNS, SHADING_MODES, DrawnMarks,
+                                Geometry, Materials)
+from impl.render.pattern import BARYCENTRIC_COLOURS, barycentric_affine
 from impl.render.texture import pack_textures
 from impl.render.transform import Placements, place_objects, transform_objects
 
@@ -57,6 +56,22 @@ class Frame:
     def __post_init__(self):
         self.tri_used = np.zeros(len(self.tris), np.uint8)
         self.vert_used = np.zeros(len(self.positions), np.uint8)
+
+    @property
+    def geometry(self) -> Geometry:
+        """The triangle arrays as the kernels take them."""
+        return Geometry(self.clip, self.positions, self.normals, self.uvs, self.tris, self.tri_obj)
+
+    @property
+    def materials(self) -> Materials:
+        """The material tables, textures and patterns as the kernels take them."""
+        return Materials(self.obj_int, self.obj_f, self.texels, self.tex_info, self.patterns,
+                         BARYCENTRIC_COLOURS)
+
+    @property
+    def marks(self) -> DrawnMarks:
+        """What the rasteriser drew (set by it): the lighting is evaluated only there."""
+        return DrawnMarks(self.tri_used, self.vert_used)
 
 
 def scene_placements(scene) -> Placements:

@@ -14,11 +14,13 @@ import numpy as np
 
 from impl.mesh.normals import face_normals
 from impl.render.camera import world_to_clip
-from impl.render.fragment import FLAT, GOURAUD, shade_fragments
+from impl.render.fragment import shade_fragments, shade_samples_threaded
 from impl.render.frame import pack_frame_geometry
-from impl.render.pattern import BARYCENTRIC_COLOURS
-from impl.render.raster import O_SHADING, O_SHININESS, rasterize
+from impl.render.layout import (FLAT, GOURAUD, O_SHADING, O_SHININESS, Fragments, GBufferTargets, Lit,
+                                SampleBuffers, ShadeTarget, Viewport)
+from impl.render.raster import rasterize, rasterize_threaded
 from impl.render.shading import pack_frame, pack_lights, shade_points
+from impl.render.threads import executor, resolve_threads, worth_threads
 from impl.scene.limits import MAX_SAMPLES, MAX_SSAA
 from impl.scene.results import GBUFFER_CHANNELS
 
@@ -43,61 +45,67 @@ def _submitted(scene, objects):
     return order
 
 
-class _Buffers:
-    """Depth / triangle / barycentric buffers of one sample grid."""
-
-    def __init__(self, height, width):
-        self.depth = np.full((height, width), np.inf)
-        self.tri = np.full((height, width), -1, np.int32)
-        self.b1 = np.zeros((height, width))
-        self.b2 = np.zeros((height, width))
+def _sample_buffers(height, width) -> SampleBuffers:
+    """Depth / triangle / barycentric buffers of one sample grid, cleared."""
+    return SampleBuffers(np.full((height, width), np.inf), np.full((height, width), -1, np.int32),
+                         np.zeros((height, width)), np.zeros((height, width)))
 
 
-_NO_FRAGMENTS = (np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0), np.zeros(0))
+def _fragments(capacity) -> Fragments:
+    return Fragments(np.zeros(capacity, np.int64), np.zeros(capacity, np.int32), np.zeros(capacity),
+                     np.zeros(capacity))
 
 
-def _raster(frame, tri_list, buf, n_ss, width, height, directx, emit=False, capacity=0):
-    frags = _NO_FRAGMENTS if not emit else (np.zeros(capacity, np.int64), np.zeros(capacity, np.int32),
-                                            np.zeros(capacity), np.zeros(capacity))
-    scissor = np.array([0, 0, width, height], np.int64)
-    drawn, nfrag = rasterize(frame.clip, frame.tris, tri_list, frame.tri_obj, frame.obj_int, frame.obj_f,
-                             frame.uvs, frame.texels, frame.tex_info, directx, n_ss, scissor,
-                             buf.depth, buf.tri, buf.b1, buf.b2, emit, *frags, frame.tri_used,
-                             frame.vert_used)
+_NO_FRAGMENTS = _fragments(0)
+
+
+def _raster(frame, tri_list, buf, viewport, emit=False, capacity=0, threads=1):
+    """Rasterise ``tri_list`` into ``buf`` (or emit its fragments); opaque passes of big frames
+    on ``threads`` threads (same result)."""
+    frags = _fragments(capacity) if emit else _NO_FRAGMENTS
+    if not emit and worth_threads(threads, triangles=len(tri_list), samples=buf.depth.size):
+        drawn, nfrag = rasterize_threaded(frame.geometry, frame.materials, tri_list, viewport, buf,
+                                          frame.marks, executor(threads), threads)
+    else:
+        drawn, nfrag = rasterize(frame.geometry, frame.materials, tri_list, viewport, buf, emit, frags,
+                                 frame.marks)
     return drawn, nfrag, frags
 
 
-def _shade(frame, lit, frags, color, blend, gbuf=None, dense_buf=None):
-    """Run the fragment kernel on fragment arrays ``frags`` = (sample, tri, b1, b2), or on every
-    sample of ``dense_buf`` (a _Buffers); ``lit`` = (face_diff, face_spec, vert_diff, vert_spec,
-    vert_fog, lights, frame constants); ``gbuf``: a _GBuffer to fill (dense only)."""
-    if dense_buf is not None:
-        frags = (np.zeros(0, np.int64), dense_buf.tri.reshape(-1), dense_buf.b1.reshape(-1),
-                 dense_buf.b2.reshape(-1))
-    g = gbuf if gbuf is not None else _GBuffer(0)
-    depth = dense_buf.depth.reshape(-1) if gbuf is not None else np.zeros(0)
-    shade_fragments(dense_buf is not None, *frags, blend, color, frame.tris, frame.tri_obj,
-                    frame.positions, frame.normals, frame.uvs, *lit[:5], frame.obj_int, frame.obj_f,
-                    frame.texels, frame.tex_info, frame.patterns, BARYCENTRIC_COLOURS, lit[5], lit[6],
-                    gbuf is not None, depth,
-                    (frame.fixture_index + 1).astype(np.int32), frame.tri_offset.astype(np.int32),
-                    g.depth, g.object_id, g.triangle_id, g.normal, g.geo_normal, g.uv, g.albedo)
-
-
-class _GBuffer:
+def _gbuffer_targets(frame, n) -> GBufferTargets:
     """Flat per-sample arrays of the G-buffer channels (:data:`impl.scene.results.GBUFFER_CHANNELS`)
-    written by the fragment kernel; every sample is written by a dense pass of the kernel."""
-
-    def __init__(self, n):
-        for name, ch in GBUFFER_CHANNELS.items():
-            setattr(self, name, np.empty((n,) + ch.shape(1, 1)[2:], ch.dtype))
-
-    def as_dict(self, height, width):
-        return {name: getattr(self, name).reshape(ch.shape(height, width))
-                for name, ch in GBUFFER_CHANNELS.items()}
+    for the fragment kernel; every sample is written by a dense pass of the kernel."""
+    arrays = [np.empty((n,) + ch.shape(1, 1)[2:], ch.dtype) for ch in GBUFFER_CHANNELS.values()]
+    return GBufferTargets(*arrays, (frame.fixture_index + 1).astype(np.int32),
+                          frame.tri_offset.astype(np.int32))
 
 
-def _vertex_and_face_lighting(frame, lights, consts):
+def _gbuffer_dict(targets, height, width) -> dict:
+    return {name: getattr(targets, name).reshape(ch.shape(height, width))
+            for name, ch in GBUFFER_CHANNELS.items()}
+
+
+def _shade(frame, lit, frags, color, blend, gbuf=None):
+    """Run the fragment kernel on ``frags`` (Fragments, blended over ``color`` when ``blend``)."""
+    targets = gbuf if gbuf is not None else _gbuffer_targets(frame, 0)
+    shade_fragments(frags, ShadeTarget(color, False, blend, False, np.zeros(0), targets), frame.geometry,
+                    frame.materials, lit)
+
+
+def _shade_samples(frame, lit, buf, color, gbuf=None, threads=1):
+    """Run the fragment kernel on every sample of ``buf`` (SampleBuffers); ``gbuf``: the
+    GBufferTargets to fill as well; big frames on ``threads`` threads (same result)."""
+    dense = Fragments(np.zeros(0, np.int64), buf.tri.reshape(-1), buf.b1.reshape(-1), buf.b2.reshape(-1))
+    targets = gbuf if gbuf is not None else _gbuffer_targets(frame, 0)
+    depth = buf.depth.reshape(-1) if gbuf is not None else np.zeros(0)
+    target = ShadeTarget(color, True, False, gbuf is not None, depth, targets)
+    if worth_threads(threads, samples=buf.depth.size):
+        shade_samples_threaded(dense, target, frame.geometry, frame.materials, lit, executor(threads), threads)
+    else:
+        shade_fragments(dense, target, frame.geometry, frame.materials, lit)
+
+
+def _vertex_and_face_lighting(frame, lights, consts, threads=1):
     """Gouraud: v_diff, v_spec, fog at the vertices of Gouraud objects; flat: the same at the
     centroids of the triangles of flat objects (with the face normal). One compiled call each,
     with every point's own m_gls; only vertices and triangles the rasteriser drew are lit,
@@ -116,23 +124,32 @@ def _vertex_and_face_lighting(frame, lights, consts):
         vert = [np.empty((nv, 3)), np.empty((nv, 3)), np.empty(nv)]
         mask = frame.vert_used if gouraud.all() else frame.vert_used * np.repeat(gouraud, counts)
         shade_points(frame.positions, frame.normals, per_element(gls, counts), lights, consts, mask,
-                     out=tuple(vert))
+                     out=tuple(vert), threads=threads, pool=executor(threads) if threads > 1 else None)
     if np.any(mode == FLAT):
         flat = np.flatnonzero((mode[frame.tri_obj] == FLAT) & (frame.tri_used != 0))
         nf = len(frame.tris)
         face = [np.empty((nf, 3)), np.empty((nf, 3))]
         tris = frame.tris[flat]
         diff, spec, _ = shade_points(frame.positions[tris].mean(axis=1), face_normals(frame.positions, tris),
-                                     gls[frame.tri_obj[flat]], lights, consts)
+                                     gls[frame.tri_obj[flat]], lights, consts, threads=threads,
+                                     pool=executor(threads) if threads > 1 else None)
         face[0][flat], face[1][flat] = diff, spec
     return face[0], face[1], vert[0], vert[1], vert[2]
 
 
-def render(scene, *, ssaa: int | None = None, objects=None, gbuffer: bool = True) -> RenderResult:
-    """Render a loaded ``impl.scene`` Scene into a :class:`RenderResult`. ``ssaa`` overrides ``scene.image.ssaa``
-    (N for NxN samples per pixel); ``objects`` = fixture indices to submit (default: all of them;
-    a pure function of what it is given: the fixture's ``[visibility]`` table is honoured one
-    layer up, by :func:`impl.visibility.driver.render_scene`); ``gbuffer=False`` skips the G-buffer (``result.gbuffer`` is then empty) for colour-only use."""
+def render(scene, *, ssaa: int | None = None, objects=None, gbuffer: bool = True,
+           threads: int | None = None) -> RenderResult:
+    """Render a loaded ``impl.scene`` Scene into a :class:`RenderResult`. ``ssaa`` overrides
+    ``scene.image.ssaa`` (N for NxN samples per pixel); ``objects`` = fixture indices to submit
+    (default: all of them; a pure function of what it is given: the fixture's ``[visibility]``
+    table is honoured one layer up, by :func:`impl.visibility.driver.render_scene`);
+    ``gbuffer=False`` skips the G-buffer (``result.gbuffer`` is then empty) for colour-only use;
+    ``threads`` = how many threads rasterise and shade (default ``$IMPL_THREADS``, else 1; the
+    result is bit-identical whatever the count, see :mod:`impl.render.threads`)."""
+    return _render(scene, ssaa, objects, gbuffer, resolve_threads(threads))
+
+
+def _render(scene, ssaa, objects, gbuffer, threads) -> RenderResult:
     t0 = time.perf_counter()
     stats: dict = {}
     n_ss = scene.image.ssaa if ssaa is None else ssaa
@@ -152,25 +169,26 @@ def render(scene, *, ssaa: int | None = None, objects=None, gbuffer: bool = True
     t1 = time.perf_counter()
 
     wn, hn = width * n_ss, height * n_ss
-    buf = _Buffers(hn, wn)
-    drawn, _, _ = _raster(frame, frame.opaque, buf, n_ss, width, height, directx)
+    viewport = Viewport(directx, n_ss, np.array([0, 0, width, height], np.int64))
+    buf = _sample_buffers(hn, wn)
+    drawn, _, _ = _raster(frame, frame.opaque, buf, viewport, threads=threads)
     frags = None
     if len(frame.transparent):
         capacity = hn * wn
         while True:
-            t_drawn, nfrag, frags = _raster(frame, frame.transparent, buf, n_ss, width, height, directx,
-                                            emit=True, capacity=capacity)
+            t_drawn, nfrag, frags = _raster(frame, frame.transparent, buf, viewport, emit=True,
+                                            capacity=capacity)
             if nfrag <= capacity:
                 break
             capacity = nfrag
         drawn += t_drawn
-        frags = tuple(a[:nfrag] for a in frags)
+        frags = Fragments(*(a[:nfrag] for a in frags))
     t2 = time.perf_counter()
     lights, consts = pack_lights(scene.lights), pack_frame(scene, eye, basis[2])
-    lit = _vertex_and_face_lighting(frame, lights, consts) + (lights, consts)
+    lit = Lit(*_vertex_and_face_lighting(frame, lights, consts, threads), lights, consts)
     color = np.empty((hn * wn, 3), np.float32)   # every sample: written by the dense pass
-    g = _GBuffer(height * width) if gbuffer else None
-    _shade(frame, lit, None, color, False, g if n_ss == 1 else None, dense_buf=buf)
+    g = _gbuffer_targets(frame, height * width) if gbuffer else None
+    _shade_samples(frame, lit, buf, color, g if n_ss == 1 else None, threads)
     if frags is not None:
         _shade(frame, lit, frags, color, True)
     t3 = time.perf_counter()
@@ -181,10 +199,11 @@ def render(scene, *, ssaa: int | None = None, objects=None, gbuffer: bool = True
         resolved = samples.mean(axis=(1, 3), dtype=np.float64).astype(np.float32)   # box filter
     t4 = time.perf_counter()
     if n_ss != 1 and gbuffer:  # the G-buffer at pixel centres (its colour is discarded)
-        buf = _Buffers(height, width)
-        _raster(frame, frame.opaque, buf, 1, width, height, directx)
-        _shade(frame, lit, None, np.empty((height * width, 3), np.float32), False, g, dense_buf=buf)
-    g_dict = g.as_dict(height, width) if gbuffer else {}
+        centres = Viewport(directx, 1, viewport.scissor)
+        buf = _sample_buffers(height, width)
+        _raster(frame, frame.opaque, buf, centres, threads=threads)
+        _shade_samples(frame, lit, buf, np.empty((height * width, 3), np.float32), g, threads)
+    g_dict = _gbuffer_dict(g, height, width) if gbuffer else {}
     t5 = time.perf_counter()
     stats.update(objects_submitted=len(order), triangles_submitted=int(len(frame.tris)),
                  triangles_drawn=int(drawn), ssaa=int(n_ss),

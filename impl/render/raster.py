@@ -22,19 +22,23 @@ Equal depths: the first triangle drawn wins (strict ``z < stored``).
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
-from impl.render.clip import clip_homogeneous, outcode
+from impl.render.clip import NON_FINITE, clip_homogeneous, outcode
+from impl.render.layout import (CULL_BACK, CULL_FRONT, MAX_CLIPPED_VERTICES, O_CULL, O_CUTOFF,
+                                O_HAS_UV, O_MIRRORED, O_OPACITY, O_TEX, DrawnMarks, Fragments,
+                                Geometry, Materials, SampleBuffers, Viewport)
 from impl.render.texture import sample_rgba
 
-# columns of the per-object integer table
-O_CULL, O_TEX, O_HAS_UV, O_SHADING, O_MIRRORED, O_PATTERN = 0, 1, 2, 3, 4, 5
-OBJ_INT_COLUMNS = 6
-# columns of the per-object float table
-O_DIFFUSE, O_SPECULAR, O_SHININESS, O_OPACITY, O_CUTOFF = 0, 3, 6, 7, 8
-OBJ_FLOAT_COLUMNS = 9
+__all__ = ["ROW_BAND", "edge_function", "fragment_alpha", "is_top_left", "rasterize", "rasterize_threaded"]
+
+#: sample rows per band when the rows are shared out between threads: thread g of T draws the
+#: bands b with b % T == g (interleaved, so a centred object keeps every thread busy)
+ROW_BAND = 8
+_ALL_ROWS = (1, 0)   # (row groups, this group): group 0 of 1 owns every row
 
 
 @njit(cache=True, error_model="numpy")
@@ -53,174 +57,351 @@ def is_top_left(ax, ay, bx, by):
 
 
 @njit(cache=True, error_model="numpy")
-def fragment_alpha(obj, b0, b1, b2, ia, ib, ic, obj_int, obj_f, uvs, texels, tex_info, rgba):
+def fragment_alpha(materials, obj, b0, b1, b2, ia, ib, ic, uvs, rgba):
     """alpha = opacity * texture alpha at the fragment (uv interpolated, or the barycentrics
     (b1, b2) of the listed index order when the mesh has no uvs)."""
-    alpha = obj_f[obj, O_OPACITY]
-    tex = obj_int[obj, O_TEX]
+    alpha = materials.obj_f[obj, O_OPACITY]
+    tex = materials.obj_int[obj, O_TEX]
     if tex >= 0:
-        if obj_int[obj, O_HAS_UV] != 0:
+        if materials.obj_int[obj, O_HAS_UV] != 0:
             u = b0 * uvs[ia, 0] + b1 * uvs[ib, 0] + b2 * uvs[ic, 0]
             v = b0 * uvs[ia, 1] + b1 * uvs[ib, 1] + b2 * uvs[ic, 1]
-        elif obj_int[obj, O_MIRRORED] != 0:
+        elif materials.obj_int[obj, O_MIRRORED] != 0:
             u, v = b2, b1
         else:
             u, v = b1, b2
-        sample_rgba(texels, tex_info, tex, u, v, rgba)
+        sample_rgba(materials.texels, materials.tex_info, tex, u, v, rgba)
         alpha *= rgba[3]
     return alpha
 
 
-@njit(cache=True, error_model="numpy")
-def rasterize(clip, tris, tri_list, tri_obj, obj_int, obj_f, uvs, texels, tex_info, directx,
-              n_ss, scissor, depth, tri_buf, b1_buf, b2_buf, emit, frag_sample, frag_tri,
-              frag_b1, frag_b2, tri_used, vert_used):
-    """Rasterise the triangles ``tri_list`` (indices into ``tris``) in order.
+class ScreenVertices(NamedTuple):
+    """Stage 1's per-vertex results: outcode (eq. 15.3), screen x, y in samples, 1/w."""
+    codes: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    inv_w: np.ndarray
 
-    emit = False (opaque): depth-test and write ``depth`` / ``tri_buf`` / ``b1_buf`` /
-    ``b2_buf`` (barycentrics of the hit w.r.t. vertices 1 and 2 of ``tris[t]``).
-    emit = True (transparent): depth-test without writing and append fragments
-    (sample index, triangle, b1, b2) in drawing order; returns the full count even when it
-    exceeds the capacity of the ``frag_*`` arrays (the caller then grows them and repeats).
-    Returns (number of triangles that reached the rasteriser after cull and clip, fragments);
-    those triangles and their vertices are marked 1 in ``tri_used`` / ``vert_used`` (so that
-    lighting is evaluated only where it can be seen, 15.8).
-    ``scissor`` = (x0, y0, x1, y1) in pixels. Non-finite vertices drop the triangle.
-    Vertices inside the view volume are projected once; triangles with all three inside take
-    the direct path, the others are clipped (15.9.2) and fanned.
-    """
-    hn, wn = depth.shape
+
+class Polygon(NamedTuple):
+    """Scratch rows of one triangle's screen polygon (after clipping): screen x, y, 1/w and the
+    barycentrics of the original triangle at each vertex; ``clip``, ``scratch``, ``dist`` are the
+    clipper's homogeneous rows (x, y, z, w, b0, b1, b2) and plane distances."""
+    x: np.ndarray
+    y: np.ndarray
+    inv_w: np.ndarray
+    bary: np.ndarray
+    clip: np.ndarray
+    scratch: np.ndarray
+    dist: np.ndarray
+
+
+class Triangle(NamedTuple):
+    """The triangle being drawn: its index, object, vertex indices, cull mode, alpha cutoff."""
+    t: int
+    obj: int
+    ia: int
+    ib: int
+    ic: int
+    cull: int
+    cutoff: float
+
+
+class RasterPass(NamedTuple):
+    """One pass of the rasteriser: the viewport, the sample window (scissor in samples), the
+    row group drawn (groups, this group), whether fragments are emitted (transparent) or
+    written (opaque), the sample buffers and the fragment list."""
+    viewport: Viewport
+    window: np.ndarray
+    rows: tuple
+    emit: bool
+    buf: SampleBuffers
+    frags: Fragments
+
+
+# -- stage 1, setup: outcodes (eq. 15.3) and the screen mapping (eq. 15.6) of every vertex -------
+@njit(cache=True, error_model="numpy", nogil=True)
+def setup_vertices(clip, directx, wn, hn, screen, v0, v1):
+    """Outcode, screen x, y (sample units) and 1/w of the clip-space vertices v0 <= v < v1."""
+    for v in range(v0, v1):
+        screen.codes[v] = outcode(clip[v, 0], clip[v, 1], clip[v, 2], clip[v, 3], directx)
+        inv = 1.0 / clip[v, 3]
+        screen.x[v] = (clip[v, 0] * inv * 0.5 + 0.5) * wn
+        screen.y[v] = (0.5 - clip[v, 1] * inv * 0.5) * hn
+        screen.inv_w[v] = inv
+
+
+@njit(cache=True, error_model="numpy")
+def trivially_rejected(ca, cb, cc):
+    """All three vertices outside one clip plane, or a vertex not finite (15.9.2)."""
+    return (ca & cb & cc) != 0 or ca == NON_FINITE or cb == NON_FINITE or cc == NON_FINITE
+
+
+@njit(cache=True, error_model="numpy")
+def signed_area(ax, ay, bx, by, cx, cy):
+    """Twice the signed screen area; > 0 = clockwise on screen (y down) = front-facing."""
+    return (bx - ax) * (cy - ay) - (cx - ax) * (by - ay)
+
+
+# -- stage 3, cull (15.9.1) ----------------------------------------------------------------------
+@njit(cache=True, error_model="numpy")
+def culled(area, cull):
+    """Degenerate or non-finite, or removed by the object's cull mode."""
+    if not (area != 0.0 and math.isfinite(area)):
+        return True
+    return (cull == CULL_BACK and area < 0.0) or (cull == CULL_FRONT and area > 0.0)
+
+
+# -- stage 2, clip: the screen polygon of one triangle -------------------------------------------
+@njit(cache=True, error_model="numpy", inline="always")
+def load_inside(tri, screen, poly):
+    """A triangle inside the view volume: its projected vertices, unclipped. Returns 3."""
+    for k in range(3):
+        v = tri.ia if k == 0 else (tri.ib if k == 1 else tri.ic)
+        poly.x[k], poly.y[k], poly.inv_w[k] = screen.x[v], screen.y[v], screen.inv_w[v]
+        for c in range(3):
+            poly.bary[k, c] = 1.0 if c == k else 0.0
+    return 3
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def clip_and_project(clip, tri, directx, wn, hn, poly):
+    """Clip a triangle crossing the view volume's planes (Sutherland-Hodgman, 15.9.2), carrying
+    the barycentrics of its corners, and project the polygon (eq. 15.6). Returns the vertex
+    count, 0 when nothing is left or a vertex does not project to a finite point."""
+    rows = poly.clip
+    for k in range(3):
+        v = tri.ia if k == 0 else (tri.ib if k == 1 else tri.ic)
+        for c in range(4):
+            rows[k, c] = clip[v, c]
+        for c in range(3):
+            rows[k, 4 + c] = 1.0 if c == k else 0.0
+    n = clip_homogeneous(rows, 3, poly.scratch, poly.dist, directx)
+    if n < 3:
+        return 0
+    ok = True
+    for k in range(n):
+        inv = 1.0 / rows[k, 3]
+        poly.x[k] = (rows[k, 0] * inv * 0.5 + 0.5) * wn
+        poly.y[k] = (0.5 - rows[k, 1] * inv * 0.5) * hn
+        poly.inv_w[k] = inv
+        for c in range(3):
+            poly.bary[k, c] = rows[k, 4 + c]
+        if not (math.isfinite(poly.x[k]) and math.isfinite(poly.y[k]) and inv > 0.0):
+            ok = False
+    return n if ok else 0
+
+
+@njit(cache=True, error_model="numpy")
+def sample_rows(y0, y1, y2, window):
+    """The sample rows [lo, hi] whose centres a screen triangle's y extent can cover."""
+    lo = max(window[1], int(math.ceil(min(y0, y1, y2) - 0.5)))
+    hi = min(window[3] - 1, int(math.floor(max(y0, y1, y2) - 0.5)))
+    return lo, hi
+
+
+@njit(cache=True, error_model="numpy")
+def own_row(py, rows):
+    """Sample row ``py`` belongs to row group ``rows[1]`` of ``rows[0]`` (interleaved bands of
+    ROW_BAND rows; one group of one owns every row)."""
+    return rows[0] == 1 or (py // ROW_BAND) % rows[0] == rows[1]
+
+
+@njit(cache=True, error_model="numpy")
+def owns_any_row(lo, hi, rows):
+    """Some row in [lo, hi] belongs to this row group."""
+    if rows[0] == 1:
+        return True
+    for band in range(lo // ROW_BAND, hi // ROW_BAND + 1):
+        if band % rows[0] == rows[1]:
+            return lo <= hi
+    return False
+
+
+# -- stages 4-6, scan: coverage, depth test, fragment output -------------------------------------
+@njit(cache=True, error_model="numpy", inline="always")
+def scan_triangle(tri, poly, i0, i1, i2, rpass, geometry, materials, nfrag, rgba):
+    """Coverage of one clockwise screen triangle (polygon vertices i0, i1, i2) at the sample
+    centres of the rows this pass owns (edge functions, top-left rule), the depth test on
+    camera z, the alpha test, then the fragment output: write the sample buffers, or append to
+    the fragment list when the pass emits. Returns the new fragment count."""
+    buf, frags, window, emit = rpass.buf, rpass.frags, rpass.window, rpass.emit
+    sx, sy, iw, bary = poly.x, poly.y, poly.inv_w, poly.bary
+    wn = buf.depth.shape[1]
+    x0, y0, x1, y1, x2, y2 = sx[i0], sy[i0], sx[i1], sy[i1], sx[i2], sy[i2]
+    tl0 = is_top_left(x1, y1, x2, y2)
+    tl1 = is_top_left(x2, y2, x0, y0)
+    tl2 = is_top_left(x0, y0, x1, y1)
+    px_lo = max(window[0], int(math.ceil(min(x0, x1, x2) - 0.5)))
+    px_hi = min(window[2] - 1, int(math.floor(max(x0, x1, x2) - 0.5)))
+    py_lo, py_hi = sample_rows(y0, y1, y2, window)
+    for py in range(py_lo, py_hi + 1):
+        if not own_row(py, rpass.rows):
+            continue
+        cy = py + 0.5
+        for px in range(px_lo, px_hi + 1):
+            cx = px + 0.5
+            # coverage
+            e0 = edge_function(x1, y1, x2, y2, cx, cy)
+            if e0 < 0.0 or (e0 == 0.0 and not tl0):
+                continue
+            e1 = edge_function(x2, y2, x0, y0, cx, cy)
+            if e1 < 0.0 or (e1 == 0.0 and not tl1):
+                continue
+            e2 = edge_function(x0, y0, x1, y1, cx, cy)
+            if e2 < 0.0 or (e2 == 0.0 and not tl2):
+                continue
+            # depth test on camera z = 1 / (interpolated 1/w)
+            q0, q1, q2 = e0 * iw[i0], e1 * iw[i1], e2 * iw[i2]
+            s = q0 + q1 + q2
+            if not s > 0.0:
+                continue
+            z = (e0 + e1 + e2) / s
+            if not z < buf.depth[py, px]:
+                continue
+            # perspective-correct barycentrics of the original triangle (15.6), alpha test
+            q0, q1, q2 = q0 / s, q1 / s, q2 / s
+            ob1 = q0 * bary[i0, 1] + q1 * bary[i1, 1] + q2 * bary[i2, 1]
+            ob2 = q0 * bary[i0, 2] + q1 * bary[i1, 2] + q2 * bary[i2, 2]
+            if tri.cutoff > 0.0 or emit:
+                ob0 = q0 * bary[i0, 0] + q1 * bary[i1, 0] + q2 * bary[i2, 0]
+                alpha = fragment_alpha(materials, tri.obj, ob0, ob1, ob2, tri.ia, tri.ib, tri.ic,
+                                       geometry.uvs, rgba)
+                if alpha < tri.cutoff:
+                    continue
+            # fragment output
+            if emit:
+                if nfrag < frags.sample.shape[0]:
+                    frags.sample[nfrag] = py * wn + px
+                    frags.tri[nfrag] = tri.t
+                    frags.b1[nfrag] = ob1
+                    frags.b2[nfrag] = ob2
+                nfrag += 1
+            else:
+                buf.depth[py, px] = z
+                buf.tri[py, px] = tri.t
+                buf.b1[py, px] = ob1
+                buf.b2[py, px] = ob2
+    return nfrag
+
+
+@njit(cache=True, error_model="numpy")
+def sample_window(viewport, hn, wn):
+    """The scissor rectangle (pixels) in samples, clamped to the buffer: x0, y0, x1, y1."""
     window = np.empty(4, np.int64)
+    n_ss, scissor = viewport.n_ss, viewport.scissor
     window[0], window[1] = max(0, scissor[0] * n_ss), max(0, scissor[1] * n_ss)
     window[2], window[3] = min(wn, scissor[2] * n_ss), min(hn, scissor[3] * n_ss)
-    nv = clip.shape[0]
-    codes = np.empty(nv, np.int64)
-    vx = np.empty(nv)
-    vy = np.empty(nv)
-    vw = np.empty(nv)
-    for v in range(nv):
-        codes[v] = outcode(clip[v, 0], clip[v, 1], clip[v, 2], clip[v, 3], directx)
-        inv = 1.0 / clip[v, 3]
-        vx[v] = (clip[v, 0] * inv * 0.5 + 0.5) * wn
-        vy[v] = (0.5 - clip[v, 1] * inv * 0.5) * hn
-        vw[v] = inv
-    poly = np.empty((16, 7))
-    scratch = np.empty((16, 7))
-    dist = np.empty(16)
-    sx = np.empty(16)
-    sy = np.empty(16)
-    iw = np.empty(16)
-    bary = np.empty((16, 3))
-    rgba = np.empty(4)
+    return window
+
+
+@njit(cache=True, error_model="numpy")
+def new_polygon():
+    n = MAX_CLIPPED_VERTICES
+    return Polygon(np.empty(n), np.empty(n), np.empty(n), np.empty((n, 3)), np.empty((n, 7)),
+                   np.empty((n, 7)), np.empty(n))
+
+
+@njit(cache=True, error_model="numpy", nogil=True, _nrt=False)
+def rasterize_rows(geometry, materials, tri_list, rpass, marks, screen, poly, rgba):
+    """The triangles ``tri_list`` in order, drawn into the sample rows of the pass's row group
+    (see :func:`rasterize`); a triangle is counted and marked by the group owning its first
+    row (by group 0 when it was clipped); ``poly`` (a Polygon) and ``rgba`` (4,) are scratch.
+    Returns (triangles counted, fragments). Compiled without reference counting (it allocates
+    nothing): the arrays of the named tuples are read in the loop without atomic increments."""
+    hn, wn = rpass.buf.depth.shape
+    window, rows = rpass.window, rpass.rows
+    tris = geometry.tris
     drawn = 0
     nfrag = 0
     for ti in range(tri_list.shape[0]):
         t = tri_list[ti]
-        obj = tri_obj[t]
-        cull = obj_int[obj, O_CULL]
-        cutoff = obj_f[obj, O_CUTOFF]
-        ia, ib, ic = tris[t, 0], tris[t, 1], tris[t, 2]
-        ca, cb, cc = codes[ia], codes[ib], codes[ic]
-        if (ca & cb & cc) != 0 or ca == 63 or cb == 63 or cc == 63:
+        obj = geometry.tri_obj[t]
+        tri = Triangle(t, obj, tris[t, 0], tris[t, 1], tris[t, 2], materials.obj_int[obj, O_CULL],
+                       materials.obj_f[obj, O_CUTOFF])
+        ca, cb, cc = screen.codes[tri.ia], screen.codes[tri.ib], screen.codes[tri.ic]
+        if trivially_rejected(ca, cb, cc):
             continue
         if (ca | cb | cc) == 0:  # inside the view volume: no clipping, cull before any copying
-            area = (vx[ib] - vx[ia]) * (vy[ic] - vy[ia]) - (vx[ic] - vx[ia]) * (vy[ib] - vy[ia])
-            if not (area != 0.0 and math.isfinite(area)):
+            counts = True
+            if rows[0] != 1:     # only another group's rows: skip before any work
+                lo, hi = sample_rows(screen.y[tri.ia], screen.y[tri.ib], screen.y[tri.ic], window)
+                counts = own_row(min(max(lo, window[1]), window[3] - 1), rows)
+                if not counts and not owns_any_row(lo, hi, rows):
+                    continue
+            x, y = screen.x, screen.y
+            area = signed_area(x[tri.ia], y[tri.ia], x[tri.ib], y[tri.ib], x[tri.ic], y[tri.ic])
+            if culled(area, tri.cull):
                 continue
-            if (cull == 1 and area < 0.0) or (cull == 2 and area > 0.0):
-                continue
-            for k in range(3):
-                v = ia if k == 0 else (ib if k == 1 else ic)
-                sx[k], sy[k], iw[k] = vx[v], vy[v], vw[v]
-                for c in range(3):
-                    bary[k, c] = 1.0 if c == k else 0.0
-            n = 3
+            n = load_inside(tri, screen, poly)
         else:
-            for k in range(3):
-                v = ia if k == 0 else (ib if k == 1 else ic)
-                for c in range(4):
-                    poly[k, c] = clip[v, c]
-                for c in range(3):
-                    poly[k, 4 + c] = 1.0 if c == k else 0.0
-            n = clip_homogeneous(poly, 3, scratch, dist, directx)
+            counts = rows[1] == 0
+            n = clip_and_project(geometry.clip, tri, rpass.viewport.directx, wn, hn, poly)
             if n < 3:
                 continue
-            ok = True
-            for k in range(n):
-                inv = 1.0 / poly[k, 3]
-                sx[k] = (poly[k, 0] * inv * 0.5 + 0.5) * wn
-                sy[k] = (0.5 - poly[k, 1] * inv * 0.5) * hn
-                iw[k] = inv
-                for c in range(3):
-                    bary[k, c] = poly[k, 4 + c]
-                if not (math.isfinite(sx[k]) and math.isfinite(sy[k]) and inv > 0.0):
-                    ok = False
-            if not ok:
-                continue
-        counted = False
-        for f in range(1, n - 1):
+        counted = not counts
+        for f in range(1, n - 1):   # the screen polygon as a fan of triangles
             i0, i1, i2 = 0, f, f + 1
-            area = (sx[i1] - sx[i0]) * (sy[i2] - sy[i0]) - (sx[i2] - sx[i0]) * (sy[i1] - sy[i0])
-            if not (area != 0.0 and math.isfinite(area)):
-                continue
-            if (cull == 1 and area < 0.0) or (cull == 2 and area > 0.0):
+            area = signed_area(poly.x[i0], poly.y[i0], poly.x[i1], poly.y[i1], poly.x[i2], poly.y[i2])
+            if culled(area, tri.cull):
                 continue
             if area < 0.0:
                 i1, i2 = i2, i1
             if not counted:
                 drawn += 1
                 counted = True
-                tri_used[t] = 1
-                vert_used[ia] = 1
-                vert_used[ib] = 1
-                vert_used[ic] = 1
-            x0, y0, x1, y1, x2, y2 = sx[i0], sy[i0], sx[i1], sy[i1], sx[i2], sy[i2]
-            tl0 = is_top_left(x1, y1, x2, y2)
-            tl1 = is_top_left(x2, y2, x0, y0)
-            tl2 = is_top_left(x0, y0, x1, y1)
-            px_lo = max(window[0], int(math.ceil(min(x0, x1, x2) - 0.5)))
-            px_hi = min(window[2] - 1, int(math.floor(max(x0, x1, x2) - 0.5)))
-            py_lo = max(window[1], int(math.ceil(min(y0, y1, y2) - 0.5)))
-            py_hi = min(window[3] - 1, int(math.floor(max(y0, y1, y2) - 0.5)))
-            for py in range(py_lo, py_hi + 1):
-                cy = py + 0.5
-                for px in range(px_lo, px_hi + 1):
-                    cx = px + 0.5
-                    e0 = edge_function(x1, y1, x2, y2, cx, cy)
-                    if e0 < 0.0 or (e0 == 0.0 and not tl0):
-                        continue
-                    e1 = edge_function(x2, y2, x0, y0, cx, cy)
-                    if e1 < 0.0 or (e1 == 0.0 and not tl1):
-                        continue
-                    e2 = edge_function(x0, y0, x1, y1, cx, cy)
-                    if e2 < 0.0 or (e2 == 0.0 and not tl2):
-                        continue
-                    q0, q1, q2 = e0 * iw[i0], e1 * iw[i1], e2 * iw[i2]
-                    s = q0 + q1 + q2
-                    if not s > 0.0:
-                        continue
-                    z = (e0 + e1 + e2) / s
-                    if not z < depth[py, px]:
-                        continue
-                    q0, q1, q2 = q0 / s, q1 / s, q2 / s
-                    ob1 = q0 * bary[i0, 1] + q1 * bary[i1, 1] + q2 * bary[i2, 1]
-                    ob2 = q0 * bary[i0, 2] + q1 * bary[i1, 2] + q2 * bary[i2, 2]
-                    if cutoff > 0.0 or emit:
-                        ob0 = q0 * bary[i0, 0] + q1 * bary[i1, 0] + q2 * bary[i2, 0]
-                        alpha = fragment_alpha(obj, ob0, ob1, ob2, ia, ib, ic, obj_int, obj_f,
-                                               uvs, texels, tex_info, rgba)
-                        if alpha < cutoff:
-                            continue
-                    if emit:
-                        if nfrag < frag_sample.shape[0]:
-                            frag_sample[nfrag] = py * wn + px
-                            frag_tri[nfrag] = t
-                            frag_b1[nfrag] = ob1
-                            frag_b2[nfrag] = ob2
-                        nfrag += 1
-                    else:
-                        depth[py, px] = z
-                        tri_buf[py, px] = t
-                        b1_buf[py, px] = ob1
-                        b2_buf[py, px] = ob2
+                marks.tri_used[t] = 1
+                marks.vert_used[tri.ia] = 1
+                marks.vert_used[tri.ib] = 1
+                marks.vert_used[tri.ic] = 1
+            nfrag = scan_triangle(tri, poly, i0, i1, i2, rpass, geometry, materials, nfrag, rgba)
     return drawn, nfrag
+
+
+@njit(cache=True, error_model="numpy")
+def new_screen_vertices(n):
+    return ScreenVertices(np.empty(n, np.int64), np.empty(n), np.empty(n), np.empty(n))
+
+
+@njit(cache=True, error_model="numpy")
+def rasterize(geometry, materials, tri_list, viewport, buf, emit, frags, marks):
+    """Rasterise the triangles ``tri_list`` (indices into ``geometry.tris``) in order.
+
+    emit = False (opaque): depth-test and write the sample buffers ``buf`` (barycentrics of the
+    hit w.r.t. vertices 1 and 2 of ``tris[t]``).
+    emit = True (transparent): depth-test without writing and append fragments to ``frags``
+    (sample index, triangle, b1, b2) in drawing order; returns the full count even when it
+    exceeds their capacity (the caller then grows them and repeats).
+    Returns (number of triangles that reached the rasteriser after cull and clip, fragments);
+    those triangles and their vertices are marked 1 in ``marks`` (so that lighting is
+    evaluated only where it can be seen, 15.8).
+    Stages: setup (outcodes and projection of every vertex, once), then per triangle trivial
+    reject, clip (only triangles crossing a plane; the others take the direct path), cull, and
+    the scan of each fan triangle: coverage, depth test, fragment output.
+    """
+    hn, wn = buf.depth.shape
+    screen = new_screen_vertices(geometry.clip.shape[0])
+    setup_vertices(geometry.clip, viewport.directx, wn, hn, screen, 0, geometry.clip.shape[0])
+    rpass = RasterPass(viewport, sample_window(viewport, hn, wn), _ALL_ROWS, emit, buf, frags)
+    return rasterize_rows(geometry, materials, tri_list, rpass, marks, screen, new_polygon(), np.empty(4))
+
+
+
+def rasterize_threaded(geometry, materials, tri_list, viewport, buf, marks, pool, threads):
+    """:func:`rasterize` of an opaque pass by ``threads`` threads of ``pool`` (running the
+    GIL-free kernels), bit-identical to it: the vertex setup split over the vertices, then
+    thread g draws every triangle, in order, into the interleaved row bands it owns (band b
+    belongs to thread b % threads), so each sample sees the same triangles in the same order as
+    in the single-threaded pass. Returns (triangles drawn, 0)."""
+    hn, wn = buf.depth.shape
+    nv = geometry.clip.shape[0]
+    screen = new_screen_vertices(nv)
+    parts = [(g * nv // threads, (g + 1) * nv // threads) for g in range(threads)]
+    list(pool.map(lambda p: setup_vertices(geometry.clip, viewport.directx, wn, hn, screen, p[0], p[1]),
+                  parts))
+    window = sample_window(viewport, hn, wn)
+    no_frags = Fragments(np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0), np.zeros(0))
+    passes = [RasterPass(viewport, window, (threads, g), False, buf, no_frags) for g in range(threads)]
+    drawn = pool.map(lambda rp: rasterize_rows(geometry, materials, tri_list, rp, marks, screen, new_polygon(),
+                                               np.empty(4))[0], passes)
+    return int(sum(drawn)), 0

@@ -12,8 +12,9 @@ behind at a grazing angle can still show a highlight (fixture ch15_specular_back
 directional lights never attenuate; the spot cone factor is linear in angle from the hotspot to
 the falloff. Fog (eq. 15.15) blends ``c + f (g_fog - c)``.
 
-Lights are packed as rows of ``LIGHT_COLUMNS`` floats, the frame's constants as ``FRAME_*``
-indices into one float64 vector, so all kernels share one signature.
+Lights are packed as rows of ``LIGHT_COLUMNS`` floats (columns ``L_*``), the frame's constants
+as ``F_*`` indices into one float64 vector (both defined in :mod:`impl.render.layout`), so all
+kernels share one signature.
 """
 from __future__ import annotations
 
@@ -22,17 +23,17 @@ import math
 import numpy as np
 from numba import njit
 
-LIGHT_TYPES = {"directional": 0, "point": 1, "spot": 2}
-ATTENUATION_MODELS = {"none": 0, "linear": 1, "inverse_square": 2}
-# light row: type, color(3), specular(3), position(3), direction(3), atten model, d_min, d_max,
-#            hotspot (rad), falloff (rad)
-LIGHT_COLUMNS = 18
-# frame vector: eye(3) forward(3) ambient(3) fog colour(3) fog d_min, d_max, fog mode
-# (0 off, 1 radial, 2 depth), specular model (0 blinn, 1 phong), ambient/diffuse/specular term
-# switches, clamp, background colour(3)
-F_EYE, F_FWD, F_AMB, F_FOG, F_FOG_MIN, F_FOG_MAX, F_FOG_MODE = 0, 3, 6, 9, 12, 13, 14
-F_SPEC_MODEL, F_AMB_ON, F_DIFF_ON, F_SPEC_ON, F_CLAMP, F_BACKGROUND = 15, 16, 17, 18, 19, 20
-FRAME_SIZE = 23
+from impl.render.layout import (ATTENUATION_INVERSE_SQUARE, ATTENUATION_LINEAR, ATTENUATION_MODELS,
+                                F_AMB, F_AMB_ON, F_BACKGROUND, F_CLAMP, F_DIFF_ON, F_EYE, F_FOG,
+                                F_FOG_MAX, F_FOG_MIN, F_FOG_MODE, F_FWD, F_SPEC_MODEL, F_SPEC_ON,
+                                FOG_DEPTH, FOG_OFF, FOG_RADIAL, FRAME_SIZE, L_ATTENUATION, L_COLOR,
+                                L_D_MAX, L_D_MIN, L_DIRECTION, L_FALLOFF, L_HOTSPOT, L_POSITION,
+                                L_SPECULAR, L_TYPE, LIGHT_COLUMNS, LIGHT_DIRECTIONAL, LIGHT_SPOT,
+                                LIGHT_TYPES, SPECULAR_BLINN, SPECULAR_PHONG)
+from impl.render.threads import worth_threads
+
+__all__ = ["ATTENUATION_MODELS", "LIGHT_COLUMNS", "LIGHT_TYPES", "clamp_color", "fog_at", "lighting",
+           "pack_frame", "pack_lights", "scale_color_to_max", "shade_points"]
 
 
 def clamp_color(color) -> np.ndarray:
@@ -54,16 +55,16 @@ def pack_lights(lights) -> np.ndarray:
     rows = np.zeros((max(len(lights), 0), LIGHT_COLUMNS))
     for k, light in enumerate(lights):
         row = rows[k]
-        row[0] = LIGHT_TYPES[light.type]
-        row[1:4], row[4:7] = light.color, light.specular
+        row[L_TYPE] = LIGHT_TYPES[light.type]
+        row[L_COLOR:L_COLOR + 3], row[L_SPECULAR:L_SPECULAR + 3] = light.color, light.specular
         if light.position is not None:
-            row[7:10] = light.position
+            row[L_POSITION:L_POSITION + 3] = light.position
         if light.direction is not None:
             d = np.asarray(light.direction, dtype=np.float64)
-            row[10:13] = d / np.linalg.norm(d)
-        row[13] = ATTENUATION_MODELS[light.attenuation.model]
-        row[14], row[15] = light.attenuation.d_min, light.attenuation.d_max
-        row[16], row[17] = math.radians(light.hotspot), math.radians(light.falloff)
+            row[L_DIRECTION:L_DIRECTION + 3] = d / np.linalg.norm(d)
+        row[L_ATTENUATION] = ATTENUATION_MODELS[light.attenuation.model]
+        row[L_D_MIN], row[L_D_MAX] = light.attenuation.d_min, light.attenuation.d_max
+        row[L_HOTSPOT], row[L_FALLOFF] = math.radians(light.hotspot), math.radians(light.falloff)
     return rows
 
 
@@ -75,9 +76,9 @@ def pack_frame(scene, eye, forward) -> np.ndarray:
     if scene.fog is not None:
         f[F_FOG:F_FOG + 3] = scene.fog.color
         f[F_FOG_MIN], f[F_FOG_MAX] = scene.fog.d_min, scene.fog.d_max
-        f[F_FOG_MODE] = 1 if scene.fog.distance == "radial" else 2
+        f[F_FOG_MODE] = FOG_RADIAL if scene.fog.distance == "radial" else FOG_DEPTH
     lit = scene.lighting
-    f[F_SPEC_MODEL] = 0 if lit.specular_model == "blinn" else 1
+    f[F_SPEC_MODEL] = SPECULAR_BLINN if lit.specular_model == "blinn" else SPECULAR_PHONG
     f[F_AMB_ON], f[F_DIFF_ON], f[F_SPEC_ON] = lit.ambient_term, lit.diffuse_term, lit.specular_term
     f[F_CLAMP] = lit.clamp
     f[F_BACKGROUND:F_BACKGROUND + 3] = scene.image.background
@@ -123,32 +124,35 @@ def lighting(px, py, pz, nx, ny, nz, shininess, lights, frame, out_diff, out_spe
     if vlen > 0.0:
         vx, vy, vz = vx / vlen, vy / vlen, vz / vlen
     for j in range(lights.shape[0]):
-        kind = lights[j, 0]
+        kind = lights[j, L_TYPE]
         intensity = 1.0
-        if kind == 0.0:
-            lx, ly, lz = -lights[j, 10], -lights[j, 11], -lights[j, 12]
+        if kind == LIGHT_DIRECTIONAL:
+            lx, ly, lz = -lights[j, L_DIRECTION], -lights[j, L_DIRECTION + 1], -lights[j, L_DIRECTION + 2]
         else:
-            lx, ly, lz = lights[j, 7] - px, lights[j, 8] - py, lights[j, 9] - pz
+            lx = lights[j, L_POSITION] - px
+            ly = lights[j, L_POSITION + 1] - py
+            lz = lights[j, L_POSITION + 2] - pz
             d = math.sqrt(lx * lx + ly * ly + lz * lz)
             if d == 0.0:
                 continue
             lx, ly, lz = lx / d, ly / d, lz / d
-            model = lights[j, 13]
-            if model == 1.0:
-                intensity = linear_ramp(d, lights[j, 14], lights[j, 15])
-            elif model == 2.0:
+            model = lights[j, L_ATTENUATION]
+            if model == ATTENUATION_LINEAR:
+                intensity = linear_ramp(d, lights[j, L_D_MIN], lights[j, L_D_MAX])
+            elif model == ATTENUATION_INVERSE_SQUARE:
                 intensity = 1.0 / (d * d)
-            if kind == 2.0:  # angle between the spot axis and (p - light position) = -l
-                cos_t = -(lx * lights[j, 10] + ly * lights[j, 11] + lz * lights[j, 12])
-                intensity *= spot_cone(cos_t, lights[j, 16], lights[j, 17])
+            if kind == LIGHT_SPOT:  # angle between the spot axis and (p - light position) = -l
+                cos_t = -(lx * lights[j, L_DIRECTION] + ly * lights[j, L_DIRECTION + 1]
+                          + lz * lights[j, L_DIRECTION + 2])
+                intensity *= spot_cone(cos_t, lights[j, L_HOTSPOT], lights[j, L_FALLOFF])
         ndotl = nx * lx + ny * ly + nz * lz
         if intensity == 0.0:
             continue
         if frame[F_DIFF_ON] != 0.0 and ndotl > 0.0:
             for c in range(3):
-                out_diff[c] += intensity * ndotl * lights[j, 1 + c]
+                out_diff[c] += intensity * ndotl * lights[j, L_COLOR + c]
         if frame[F_SPEC_ON] != 0.0:
-            if frame[F_SPEC_MODEL] == 0.0:
+            if frame[F_SPEC_MODEL] == SPECULAR_BLINN:
                 hx, hy, hz = vx + lx, vy + ly, vz + lz
                 hlen = math.sqrt(hx * hx + hy * hy + hz * hz)
                 base = (nx * hx + ny * hy + nz * hz) / hlen if hlen > 0.0 else 0.0
@@ -157,33 +161,34 @@ def lighting(px, py, pz, nx, ny, nz, shininess, lights, frame, out_diff, out_spe
                 base = vx * rx + vy * ry + vz * rz
             spec = max(base, 0.0) ** shininess
             for c in range(3):
-                out_spec[c] += intensity * spec * lights[j, 4 + c]
+                out_spec[c] += intensity * spec * lights[j, L_SPECULAR + c]
 
 
 @njit(cache=True, error_model="numpy")
 def fog_at(px, py, pz, frame):
     """Fog density f at world point p (0 when fog is off): radial |p - eye| or camera z."""
     mode = frame[F_FOG_MODE]
-    if mode == 0.0:
+    if mode == FOG_OFF:
         return 0.0
     dx, dy, dz = px - frame[F_EYE], py - frame[F_EYE + 1], pz - frame[F_EYE + 2]
-    if mode == 1.0:
+    if mode == FOG_RADIAL:
         d = math.sqrt(dx * dx + dy * dy + dz * dz)
     else:
         d = dx * frame[F_FWD] + dy * frame[F_FWD + 1] + dz * frame[F_FWD + 2]
     return fog_density(d, frame[F_FOG_MIN], frame[F_FOG_MAX])
 
 
-@njit(cache=True, error_model="numpy")
-def light_points(points, normals, shininess, lights, frame, mask, out_diff, out_spec, out_fog):
+@njit(cache=True, error_model="numpy", nogil=True)
+def light_points(points, normals, shininess, lights, frame, mask, out_diff, out_spec, out_fog, k0=0, k1=-1):
     """v_diff, v_spec and fog density at many points (Gouraud vertices, flat-shaded centroids),
     point k with m_gls = ``shininess[k]`` (or ``shininess[0]`` for all when it holds one value);
-    points with ``mask[k] == 0`` are skipped (an empty mask means all)."""
+    points with ``mask[k] == 0`` are skipped (an empty mask means all). Only the points
+    k0 <= k < k1 (k1 = -1: to the end)."""
     d = np.empty(3)
     s = np.empty(3)
     use_mask = mask.shape[0] == points.shape[0]
     per_point = shininess.shape[0] > 1
-    for k in range(points.shape[0]):
+    for k in range(k0, points.shape[0] if k1 < 0 else k1):
         if use_mask and mask[k] == 0:
             continue
         lighting(points[k, 0], points[k, 1], points[k, 2], normals[k, 0], normals[k, 1],
@@ -193,10 +198,12 @@ def light_points(points, normals, shininess, lights, frame, mask, out_diff, out_
         out_fog[k] = fog_at(points[k, 0], points[k, 1], points[k, 2], frame)
 
 
-def shade_points(points, normals, shininess, lights, frame, mask=None, out=None):
+def shade_points(points, normals, shininess, lights, frame, mask=None, out=None, threads=1, pool=None):
     """(v_diff, v_spec, fog) arrays for (N,3) points and unit normals; ``shininess`` = m_gls, one
     number or one per point; see ``light_points`` (``mask``: uint8 (N,), 0 = skip, left as they
-    were in the outputs; ``out``: three arrays to write into, default new zeroed ones)."""
+    were in the outputs; ``out``: three arrays to write into, default new zeroed ones;
+    ``threads`` > 1 splits the points between that many threads of the executor ``pool``, same
+    result)."""
     points = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
     normals = np.ascontiguousarray(normals, dtype=np.float64).reshape(-1, 3)
     n = len(points)
@@ -206,7 +213,11 @@ def shade_points(points, normals, shininess, lights, frame, mask=None, out=None)
     gls = np.ascontiguousarray(shininess, dtype=np.float64).reshape(-1)
     if len(gls) != 1 and len(gls) != n:
         raise ValueError(f"shade_points: expected one shininess or one per point ({n}), got {len(gls)}")
-    light_points(points, normals, gls,
-                 np.ascontiguousarray(lights, dtype=np.float64).reshape(-1, LIGHT_COLUMNS),
-                 np.asarray(frame, dtype=np.float64), mask, *out)
+    args = (points, normals, gls, np.ascontiguousarray(lights, dtype=np.float64).reshape(-1, LIGHT_COLUMNS),
+            np.asarray(frame, dtype=np.float64), mask, *out)
+    if pool is not None and worth_threads(threads, points=n):
+        runs = 4 * threads
+        list(pool.map(lambda c: light_points(*args, c * n // runs, (c + 1) * n // runs), range(runs)))
+    else:
+        light_points(*args)
     return out

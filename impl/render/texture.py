@@ -4,7 +4,8 @@
 integer texel indices (as Mitsuba's bitmap texture). Texels are linear RGBA float32.
 
 All textures of a frame are packed into one flat RGBA array plus a table
-``info[t] = (offset, width, height, filter, wrap)`` so a single compiled kernel reads them all.
+``info[t] = (offset, width, height, filter, wrap)`` (columns ``T_*`` of
+:mod:`impl.render.layout`) so a single compiled kernel reads them all.
 """
 from __future__ import annotations
 
@@ -13,8 +14,10 @@ import math
 import numpy as np
 from numba import njit
 
-FILTERS = {"nearest": 0, "bilinear": 1}
-WRAPS = {"repeat": 0, "clamp": 1, "mirror": 2}
+from impl.render.layout import (FILTER_NEAREST, FILTERS, T_FILTER, T_HEIGHT, T_OFFSET, T_WIDTH, T_WRAP,
+                                TEX_INFO_COLUMNS, WRAP_CLAMP, WRAP_REPEAT, WRAPS)
+
+__all__ = ["FILTERS", "WRAPS", "pack_textures", "sample_rgba", "sample_texture", "wrap_index"]
 
 
 def pack_textures(textures) -> tuple[np.ndarray, np.ndarray]:
@@ -30,19 +33,22 @@ def pack_textures(textures) -> tuple[np.ndarray, np.ndarray]:
         if t.shape[2] == 3:
             t = np.concatenate([t, np.ones(t.shape[:2] + (1,), np.float32)], axis=2)
         chunks.append(t.reshape(-1, 4))
-        info.append((offset, t.shape[1], t.shape[0], FILTERS[tex.filter], WRAPS[tex.wrap]))
+        row = np.zeros(TEX_INFO_COLUMNS, np.int64)
+        row[T_OFFSET], row[T_WIDTH], row[T_HEIGHT] = offset, t.shape[1], t.shape[0]
+        row[T_FILTER], row[T_WRAP] = FILTERS[tex.filter], WRAPS[tex.wrap]
+        info.append(row)
         offset += t.shape[0] * t.shape[1]
     if not chunks:
-        return np.zeros((1, 4), np.float32), np.zeros((1, 5), np.int64)
+        return np.zeros((1, 4), np.float32), np.zeros((1, TEX_INFO_COLUMNS), np.int64)
     return np.concatenate(chunks), np.asarray(info, dtype=np.int64)
 
 
 @njit(cache=True, error_model="numpy")
 def wrap_index(i, size, wrap):
     """Integer texel index i wrapped into [0, size): repeat, clamp or mirror."""
-    if wrap == 0:
+    if wrap == WRAP_REPEAT:
         return i % size
-    if wrap == 1:
+    if wrap == WRAP_CLAMP:
         return min(max(i, 0), size - 1)
     m = i % (2 * size)
     return 2 * size - 1 - m if m >= size else m
@@ -52,13 +58,14 @@ def wrap_index(i, size, wrap):
 def sample_rgba(texels, info, tex, u, v, out):
     """Write the RGBA of texture ``tex`` at (u, v) into ``out`` (4,). Non-finite or absurdly
     large uv (beyond 1e12 texels) read as transparent black instead of overflowing."""
-    off, w, h, filt, wrap = info[tex, 0], info[tex, 1], info[tex, 2], info[tex, 3], info[tex, 4]
+    off, w, h = info[tex, T_OFFSET], info[tex, T_WIDTH], info[tex, T_HEIGHT]
+    filt, wrap = info[tex, T_FILTER], info[tex, T_WRAP]
     x, y = u * w, v * h
     if not (abs(x) < 1e12 and abs(y) < 1e12):
         for c in range(4):
             out[c] = 0.0
         return
-    if filt == 0:
+    if filt == FILTER_NEAREST:
         i = wrap_index(np.int64(math.floor(x)), w, wrap)
         j = wrap_index(np.int64(math.floor(y)), h, wrap)
         for c in range(4):

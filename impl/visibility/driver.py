@@ -16,13 +16,14 @@ from .select import select_objects
 __all__ = ["render_scene"]
 
 
-def render_scene(scene, *, ssaa: int | None = None, gbuffer: bool = True) -> RenderResult:
+def render_scene(scene, *, ssaa: int | None = None, gbuffer: bool = True,
+                 threads: int | None = None) -> RenderResult:
     """Render ``scene`` with :func:`impl.render.render`, submitting only the objects its
-    ``[visibility]`` method selects (every object when it has none); ``ssaa`` and ``gbuffer``
-    as for ``render``."""
+    ``[visibility]`` method selects (every object when it has none); ``ssaa``, ``gbuffer`` and
+    ``threads`` as for ``render``."""
     if not scene.visibility.get("method"):
-        return render(scene, ssaa=ssaa, gbuffer=gbuffer)
+        return render(scene, ssaa=ssaa, gbuffer=gbuffer, threads=threads)
     selection = select_objects(scene)
-    result = render(scene, ssaa=ssaa, objects=selection.indices, gbuffer=gbuffer)
+    result = render(scene, ssaa=ssaa, objects=selection.indices, gbuffer=gbuffer, threads=threads)
     result.stats = {"visibility": selection.stats, **result.stats}
     return result

@@ -30,6 +30,10 @@ from impl.mesh.generators import uv_sphere  # noqa: E402
 from impl.render import render  # noqa: E402
 from impl.render.camera import camera_basis, view_matrix, zoom_xy  # noqa: E402
 from impl.render.clip import clip_matrix  # noqa: E402
+from impl.render.layout import (OBJ_FLOAT_COLUMNS, OBJ_INT_COLUMNS, O_CULL, O_OPACITY, O_SHADING,  # noqa: E402
+                                O_TEX, CULL_BACK, GOURAUD, DrawnMarks, Fragments, Geometry, Materials,
+                                SampleBuffers, Viewport)
+from impl.render.pattern import BARYCENTRIC_COLOURS  # noqa: E402
 from impl.render.raster import rasterize  # noqa: E402
 from impl.render.texture import pack_textures  # noqa: E402
 from impl.render.transform import model_to_world  # noqa: E402
@@ -66,19 +70,21 @@ def bare_pass(obj, scene):
     zx, zy = zoom_xy(FOV, size, size)
     vc = view_matrix(eye, basis) @ clip_matrix(zx, zy, 0.1, 100.0)
     clip = model_to_world(obj, vc)[2]
-    obj_int = np.array([[1, -1, 0, 1, 0, 0]], np.int64)
-    obj_f = np.zeros((1, 9))
-    obj_f[0, 7] = 1.0
+    obj_int = np.zeros((1, OBJ_INT_COLUMNS), np.int64)
+    obj_int[0, O_CULL], obj_int[0, O_TEX], obj_int[0, O_SHADING] = CULL_BACK, -1, GOURAUD
+    obj_f = np.zeros((1, OBJ_FLOAT_COLUMNS))
+    obj_f[0, O_OPACITY] = 1.0
     texels, info = pack_textures([])
-    depth = np.full((size, size), np.inf)
-    tri = np.full((size, size), -1, np.int32)
-    b1, b2 = np.zeros((size, size)), np.zeros((size, size))
-    nf = len(obj.indices)
-    rasterize(clip, obj.indices, np.arange(nf, dtype=np.int64), np.zeros(nf, np.int32), obj_int, obj_f,
-              np.zeros((len(clip), 2)), texels, info, False, 1, np.array([0, 0, size, size], np.int64),
-              depth, tri, b1, b2, False, np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0), np.zeros(0),
-              np.zeros(nf, np.uint8), np.zeros(len(clip), np.uint8))
-    return tri
+    buf = SampleBuffers(np.full((size, size), np.inf), np.full((size, size), -1, np.int32),
+                        np.zeros((size, size)), np.zeros((size, size)))
+    nf, nv = len(obj.indices), len(clip)
+    geometry = Geometry(clip, np.zeros((nv, 3)), np.zeros((nv, 3)), np.zeros((nv, 2)), obj.indices,
+                        np.zeros(nf, np.int32))
+    materials = Materials(obj_int, obj_f, texels, info, np.zeros((1, 4, 3)), BARYCENTRIC_COLOURS)
+    rasterize(geometry, materials, np.arange(nf, dtype=np.int64), Viewport(False, 1, np.array([0, 0, size, size])),
+              buf, False, Fragments(np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0), np.zeros(0)),
+              DrawnMarks(np.zeros(nf, np.uint8), np.zeros(nv, np.uint8)))
+    return buf.tri
 
 
 def time_frames(fn, frames=FRAMES):

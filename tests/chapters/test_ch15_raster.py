@@ -12,12 +12,15 @@ import textwrap
 
 import numpy as np
 
-from impl.render.raster import OBJ_FLOAT_COLUMNS, OBJ_INT_COLUMNS, O_CULL, O_OPACITY, O_TEX, rasterize
+from impl.render.layout import (OBJ_FLOAT_COLUMNS, OBJ_INT_COLUMNS, O_CULL, O_OPACITY, O_TEX, DrawnMarks,
+                                Fragments, Geometry, Materials, SampleBuffers, Viewport)
+from impl.render.pattern import BARYCENTRIC_COLOURS
+from impl.render.raster import rasterize
 from impl.render.texture import pack_textures
 
 
-def raster_direct(clip, tris, width, height, cull=0, n_ss=1, scissor=None, directx=False):
-    """Run the kernel on clip-space vertices; returns (depth, tri, b1, b2, drawn)."""
+def one_object(clip, tris, cull):
+    """(Geometry, Materials) of clip-space vertices drawn as one opaque untextured object."""
     clip = np.ascontiguousarray(clip, dtype=np.float64)
     tris = np.ascontiguousarray(tris, dtype=np.int32)
     obj_int = np.zeros((1, OBJ_INT_COLUMNS), np.int64)
@@ -25,15 +28,26 @@ def raster_direct(clip, tris, width, height, cull=0, n_ss=1, scissor=None, direc
     obj_f = np.zeros((1, OBJ_FLOAT_COLUMNS))
     obj_f[0, O_OPACITY] = 1.0
     texels, info = pack_textures([])
+    nv = len(clip)
+    geometry = Geometry(clip, np.zeros((nv, 3)), np.zeros((nv, 3)), np.zeros((nv, 2)), tris,
+                        np.zeros(len(tris), np.int32))
+    return geometry, Materials(obj_int, obj_f, texels, info, np.zeros((1, 4, 3)), BARYCENTRIC_COLOURS)
+
+
+NO_FRAGMENTS = Fragments(np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0), np.zeros(0))
+
+
+def raster_direct(clip, tris, width, height, cull=0, n_ss=1, scissor=None, directx=False):
+    """Run the kernel on clip-space vertices; returns (depth, tri, b1, b2, drawn)."""
+    geometry, materials = one_object(clip, tris, cull)
     hn, wn = height * n_ss, width * n_ss
-    depth, tri = np.full((hn, wn), np.inf), np.full((hn, wn), -1, np.int32)
-    b1, b2 = np.zeros((hn, wn)), np.zeros((hn, wn))
+    buf = SampleBuffers(np.full((hn, wn), np.inf), np.full((hn, wn), -1, np.int32), np.zeros((hn, wn)),
+                        np.zeros((hn, wn)))
     sc = np.array(scissor if scissor is not None else (0, 0, width, height), np.int64)
-    drawn, _ = rasterize(clip, tris, np.arange(len(tris), dtype=np.int64), np.zeros(len(tris), np.int32),
-                         obj_int, obj_f, np.zeros((len(clip), 2)), texels, info, directx, n_ss, sc,
-                         depth, tri, b1, b2, False, np.zeros(0, np.int64), np.zeros(0, np.int32),
-                         np.zeros(0), np.zeros(0), np.zeros(len(tris), np.uint8), np.zeros(len(clip), np.uint8))
-    return depth, tri, b1, b2, drawn
+    marks = DrawnMarks(np.zeros(len(geometry.tris), np.uint8), np.zeros(len(geometry.clip), np.uint8))
+    drawn, _ = rasterize(geometry, materials, np.arange(len(geometry.tris), dtype=np.int64),
+                         Viewport(directx, n_ss, sc), buf, False, NO_FRAGMENTS, marks)
+    return buf.depth, buf.tri, buf.b1, buf.b2, drawn
 
 
 def screen_to_clip(points, width, height, w=1.0, z=0.5):
@@ -91,17 +105,13 @@ def test_drawn_triangles_and_their_vertices_are_marked_for_lighting():
     pts = [[10, 10], [30, 10], [10, 30], [40, 40], [50, 40], [40, 45], [100, 10], [120, 10], [100, 30]]
     clip = screen_to_clip(pts, 64, 48)
     tris = np.array([[0, 1, 2], [3, 5, 4], [6, 7, 8]], np.int32)
-    obj_int = np.zeros((1, OBJ_INT_COLUMNS), np.int64)
-    obj_int[0, O_CULL], obj_int[0, O_TEX] = 1, -1
-    obj_f = np.zeros((1, OBJ_FLOAT_COLUMNS))
-    obj_f[0, O_OPACITY] = 1.0
-    texels, info = pack_textures([])
+    geometry, materials = one_object(clip, tris, 1)
     tri_used, vert_used = np.zeros(3, np.uint8), np.zeros(9, np.uint8)
-    drawn, _ = rasterize(clip, tris, np.arange(3, dtype=np.int64), np.zeros(3, np.int32), obj_int, obj_f,
-                         np.zeros((9, 2)), texels, info, False, 1, np.array([0, 0, 64, 48], np.int64),
-                         np.full((48, 64), np.inf), np.full((48, 64), -1, np.int32), np.zeros((48, 64)),
-                         np.zeros((48, 64)), False, np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0),
-                         np.zeros(0), tri_used, vert_used)
+    buf = SampleBuffers(np.full((48, 64), np.inf), np.full((48, 64), -1, np.int32), np.zeros((48, 64)),
+                        np.zeros((48, 64)))
+    drawn, _ = rasterize(geometry, materials, np.arange(3, dtype=np.int64),
+                         Viewport(False, 1, np.array([0, 0, 64, 48], np.int64)), buf, False, NO_FRAGMENTS,
+                         DrawnMarks(tri_used, vert_used))
     assert drawn == 1 and list(tri_used) == [1, 0, 0] and list(vert_used) == [1, 1, 1] + [0] * 6
 
 
