@@ -3,7 +3,8 @@
 The golden is made by reference's own golden rendering (:func:`reference.render_golden.render_scene`,
 written by :func:`~reference.render_golden.write_scene_golden` into a temporary golden folder and
 read back with :func:`reference.goldens.read_golden`, so it passes through the same EXR files),
-impl renders through the harness's renderer spec (contract E, ``impl.render:render`` by default),
+impl renders through the harness's renderer spec (result: :mod:`impl.scene.results`;
+``impl.visibility.driver:render_scene`` by default),
 and every pass is decided by the harness's policies (:mod:`reference.harness.options`) and
 metrics (:func:`reference.harness.compare.compare_pass`). Nothing here decides pass or fail.
 """
@@ -19,7 +20,7 @@ from pathlib import Path
 from reference.harness import options, report
 from reference.harness.compare import Comparison, compare_pass
 
-DEFAULT_RENDERER = "impl.render:render"
+DEFAULT_RENDERER = "impl.visibility.driver:render_scene"
 
 
 def load_callable(spec: str):

@@ -53,7 +53,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--exclude", default="", help="comma-separated feature groups not to draw")
     p.add_argument("--shrink-budget", type=int, default=40,
                    help="most judged candidates per failure while shrinking (0: do not shrink; default 40)")
-    p.add_argument("--renderer", default=DEFAULT_RENDERER, help="impl renderer, module:function (contract E)")
+    p.add_argument("--renderer", default=DEFAULT_RENDERER, help="impl renderer, module:function (result: impl.scene.results)")
     p.add_argument("--variant", choices=("llvm_ad_rgb", "scalar_rgb"), help="Mitsuba variant (default: llvm if it works)")
     return p
 

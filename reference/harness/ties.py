@@ -82,7 +82,7 @@ def has_geometry(scene) -> bool:
 
 
 def find_ties(test_gb: dict, ref_gb: dict, params: dict, scene=None) -> Ties:
-    """The ties between two G-buffers (contract E keys) under the G-buffer ``params``
+    """The ties between two G-buffers (channels of impl.scene.results.GBUFFER_CHANNELS) under the G-buffer ``params``
     (``depth_tolerance``, ``albedo_tolerance``, ``tie_edge_px``, ``tie_texel``) for the
     loaded ``scene`` whose impl render is ``test_gb``; without a scene's geometry
     (:func:`has_geometry`) it finds none."""
