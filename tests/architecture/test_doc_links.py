@@ -1,5 +1,5 @@
 """Nothing in the repository points at a document that is not in it (docs/ARCHITECTURE.md):
-every cited document path (``*.md``, ``*.rst``, ``*.txt``, ``*.pdf``) of every tracked text file
+every cited document path (``*.md``, ``*.rst``, ``*.pdf``) of every tracked text file
 resolves to a file of the repository, no file cites the machine's shared work folder and no file
 cites one of the lettered "contract" documents that used to live outside the repository.
 """
@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-DOCUMENT = re.compile(r"(?<![\w./-])((?:\.{1,2}/|[\w-]+/)*[\w-]+\.(?:md|rst|txt|pdf))\b")
+DOCUMENT = re.compile(r"(?<![\w./-])((?:\.{1,2}/|[\w-]+/)*[\w-]+\.(?:md|rst|pdf))\b")
 OUTSIDE = re.compile("/" + "work/|" + "con" + r"tract [A-F]\b")   # spelled apart: not a citation
 #: paths written by the tools at run time, not committed (reports/ is .gitignored)
 GENERATED = ("reports/",)

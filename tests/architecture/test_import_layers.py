@@ -2,7 +2,8 @@
 ``from ... import`` statement, including those inside functions), has no cycle and respects the
 layer order of docs/ARCHITECTURE.md:
 
-    impl.math < impl.mesh < impl.geometry < impl.scene < impl.render < impl.visibility < impl.__main__
+    impl.optional < impl.math < impl.mesh < impl.geometry < impl.scene < impl.render
+        < impl.visibility < impl.__main__
 
 A package may import only itself and packages before it; ``impl`` never imports ``reference``;
 ``reference`` reaches ``impl`` only through ``impl.scene``.
@@ -17,7 +18,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 
 #: impl's layers, bottom first: a package imports only itself and the packages before it.
-IMPL_LAYERS = ("impl.math", "impl.mesh", "impl.geometry", "impl.scene", "impl.render",
+IMPL_LAYERS = ("impl.optional", "impl.math", "impl.mesh", "impl.geometry", "impl.scene", "impl.render",
                "impl.visibility", "impl.__main__")
 #: the only impl package reference may import.
 REFERENCE_MAY_IMPORT = ("impl.scene",)
