@@ -2,11 +2,12 @@
 ``from ... import`` statement, including those inside functions), has no cycle and respects the
 layer order of docs/ARCHITECTURE.md:
 
-    impl.optional < impl.math < impl.mesh < impl.geometry < impl.scene < impl.render
-        < impl.visibility < impl.__main__
+    impl.atomic, impl.optional < impl.math < impl.mesh < impl.geometry < impl.scene
+        < impl.render < impl.visibility < impl.__main__
 
 A package may import only itself and packages before it; ``impl`` never imports ``reference``;
-``reference`` reaches ``impl`` only through ``impl.scene``.
+``reference`` reaches ``impl`` only through ``impl.scene`` (and the atomic writes of
+``impl.atomic``, which import nothing of impl).
 """
 from __future__ import annotations
 
@@ -18,10 +19,10 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 
 #: impl's layers, bottom first: a package imports only itself and the packages before it.
-IMPL_LAYERS = ("impl.optional", "impl.math", "impl.mesh", "impl.geometry", "impl.scene", "impl.render",
+IMPL_LAYERS = (("impl.atomic", "impl.optional"), "impl.math", "impl.mesh", "impl.geometry", "impl.scene", "impl.render",
                "impl.visibility", "impl.__main__")
-#: the only impl package reference may import.
-REFERENCE_MAY_IMPORT = ("impl.scene",)
+#: the only impl packages reference may import.
+REFERENCE_MAY_IMPORT = ("impl.scene", "impl.atomic")
 
 
 def module_name(path: Path) -> str:
@@ -93,6 +94,14 @@ def layer_of(module: str) -> str:
     return ".".join(parts[:2]) if parts[0] == "impl" and len(parts) > 1 else parts[0]
 
 
+def level(package: str) -> int | None:
+    """The index of ``package``'s layer in IMPL_LAYERS (an entry may be a tuple of packages)."""
+    for k, layer in enumerate(IMPL_LAYERS):
+        if package == layer or (isinstance(layer, tuple) and package in layer):
+            return k
+    return None
+
+
 def violations(edges: dict[str, set[str]]) -> list[str]:
     """Every import against the layer order (as 'a -> b: why')."""
     bad = []
@@ -104,9 +113,9 @@ def violations(edges: dict[str, set[str]]) -> list[str]:
             elif src.startswith("impl") and dst.startswith("reference"):
                 bad.append(f"{src} -> {dst}: impl never imports reference")
             elif src.startswith("impl") and s != d:
-                if s not in IMPL_LAYERS or d not in IMPL_LAYERS:
-                    bad.append(f"{src} -> {dst}: {s if s not in IMPL_LAYERS else d} is in no layer of IMPL_LAYERS")
-                elif IMPL_LAYERS.index(d) > IMPL_LAYERS.index(s):
+                if level(s) is None or level(d) is None:
+                    bad.append(f"{src} -> {dst}: {s if level(s) is None else d} is in no layer of IMPL_LAYERS")
+                elif level(d) >= level(s):
                     bad.append(f"{src} -> {dst}: {s} sits below {d} in IMPL_LAYERS")
     return bad
 
@@ -139,5 +148,5 @@ def test_cycle_finder(edges, expected):
 
 def test_reference_reaches_impl_only_through_impl_scene():
     assert violations({"reference.cli": {"impl.render.pipeline"}}) == [
-        "reference.cli -> impl.render.pipeline: reference reaches impl only through ('impl.scene',)"]
+        "reference.cli -> impl.render.pipeline: reference reaches impl only through ('impl.scene', 'impl.atomic')"]
     assert violations({"reference.cli": {"impl.scene.loader"}}) == []
