@@ -19,6 +19,8 @@ import subprocess
 import time
 from pathlib import Path
 
+from .json_values import json_restore, json_safe
+
 #: Runs kept in the history file (older ones are dropped: the file stays bounded).
 MAX_RUNS = 50
 #: A gate "moved" when its headroom (1 = perfect, 0 = at the threshold) changed by more than
@@ -45,7 +47,6 @@ def load(report_dir: Path) -> tuple[list[dict], str]:
     if not path.exists():
         return [], f"No run history yet: {FILE} starts with this run."
     try:
-        from .report import json_restore
         data = json_restore(json.loads(path.read_text(encoding="utf-8")))
         runs = data["runs"]
         if not isinstance(runs, list) or not all(isinstance(r, dict) and isinstance(r.get("verdicts"), dict)
@@ -152,7 +153,6 @@ def append(report_dir: Path, runs: list[dict], records: list[dict], commit: str 
     data = {"format": 1, "runs": (runs + [run])[-MAX_RUNS:]}
     from impl.atomic import write_text
 
-    from .report import json_safe
     return write_text(report_dir / FILE, json.dumps(json_safe(data)))
 
 

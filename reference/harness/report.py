@@ -25,6 +25,7 @@ import numpy as np
 from impl.atomic import write_text
 
 from . import history, images
+from .json_values import json_restore, json_safe  # noqa: F401  (report.json_safe / json_restore)
 from .compare import Comparison
 
 STATUSES = ("pass", "fail", "missing", "stale", "error")
@@ -84,37 +85,6 @@ def write_comparison_images(comp: Comparison, out_dir: Path, scene: str,
     if "z" in comp.maps:
         images.write_map(path("z"), comp.maps["z"], 0.0, 2.0)
     return rel, scale
-
-
-def json_safe(value):
-    """Non-finite floats become the strings "inf", "-inf", "nan" (strict JSON has none)."""
-    if isinstance(value, dict):
-        return {str(k): json_safe(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [json_safe(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return json_safe(value.tolist())
-    if isinstance(value, (np.floating, float)):
-        v = float(value)
-        return v if math.isfinite(v) else ("nan" if math.isnan(v) else ("inf" if v > 0 else "-inf"))
-    if isinstance(value, (np.integer,)):
-        return int(value)
-    if isinstance(value, (np.bool_,)):
-        return bool(value)
-    if isinstance(value, Path):
-        return str(value)
-    return value
-
-
-def json_restore(value):
-    """Inverse of :func:`json_safe` for what was read back: "inf", "-inf", "nan" -> floats."""
-    if isinstance(value, dict):
-        return {k: json_restore(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [json_restore(v) for v in value]
-    if value in ("inf", "-inf", "nan"):
-        return float(value)
-    return value
 
 
 def fix_notes(records: list[dict]) -> list[str]:
