@@ -62,7 +62,7 @@ def world_mesh(obj, index: int) -> WorldMesh:
 
 def listed_barycentric_uvs(positions, indices, normals):
     """A mesh without uvs has uv = the barycentrics (b1, b2) of its *listed* corner order
-    (contract E). Mitsuba's uv of such a mesh is (b1, b2) of the order it is given, which for a
+    (impl.scene.results). Mitsuba's uv of such a mesh is (b1, b2) of the order it is given, which for a
     mirrored object is the reversed one: (w1, w0) instead of (w1, w2). So every triangle gets
     its own three corners with uvs (0, 0), (1, 0), (0, 1) in listed order, whose interpolation
     is (w1, w2) whatever the order; positions and normals are copied unchanged."""

@@ -30,7 +30,7 @@ WELD_TOLERANCE = 1e-9       # relative to the mesh extent: closes seams of coinc
 
 def _placed(obj) -> tuple[np.ndarray, np.ndarray]:
     """World positions and clockwise-outward indices (scale, rotate, translate; a mirroring
-    scale reverses the winding), as contract D places objects."""
+    scale reverses the winding), as the placement row of the impl/__init__.py conventions places objects."""
     if obj.quaternion is not None:
         q = np.asarray(obj.quaternion, np.float64)
         rotation = to_matrix(q / np.linalg.norm(q))

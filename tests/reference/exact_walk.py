@@ -2,7 +2,7 @@
 
 Every triangle is intersected with every ray (Moller-Trumbore: the ray-plane distance of
 13.9, eq. 13.6, within the triangle's barycentric bounds as in 13.16, no epsilon), the hits are sorted by t and walked with
-contract E's rules -- culled faces (geometric normal against the ray), alpha-tested texels
+the rules of impl.scene.results -- culled faces (geometric normal against the ray), alpha-tested texels
 (alpha at the exact hit's uv < cutoff) and transparent objects are passed, the first other hit
 stops the ray. The rays are taken as exact lines (Mitsuba's float32 origin and direction).
 """

@@ -1,5 +1,5 @@
 """reference: a mesh without uvs has uv = the barycentrics (b1, b2) of its listed corner order
-(contract E), also when the object is mirrored (its index order is reversed for Mitsuba).
+(impl.scene.results), also when the object is mirrored (its index order is reversed for Mitsuba).
 
 Found by the fuzzer (a mirrored inline triangle soup: uv_bad_fraction 1.0; the golden's v was
 1 - u - v of impl's). Oracle: the pixel-centre ray's hit point from the golden's depth, and
