@@ -14,11 +14,19 @@ import time
 from pathlib import Path
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """Bad arguments: one line on stderr naming the problem, exit status 2 (argparse's default
+    prints the usage block first)."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
 def _parser() -> argparse.ArgumentParser:
     from impl.scene.limits import MAX_SSAA
 
-    parser = argparse.ArgumentParser(prog="python -m impl", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True)
+    parser = OneLineParser(prog="python -m impl", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     r = sub.add_parser("render", help="render a scene fixture with impl.render")
     r.add_argument("scene", type=Path, help="scene fixture (.toml), e.g. tests/scenes/ch15_sphere_lit.toml")
     r.add_argument("-o", "--output", type=Path, required=True, help="output image: .png (8-bit) or .exr (float)")

@@ -40,9 +40,17 @@ class CliError(Exception):
     """A problem with the command line itself: printed as one ``error:`` line, exit status 2."""
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """Bad arguments: one line on stderr naming the problem, exit status 2 (argparse's default
+    prints the usage block first). Every subcommand's parser is one (``parser_class``)."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m reference", description="Mitsuba golden images of the scene fixtures")
-    sub = p.add_subparsers(dest="command", required=True)
+    p = OneLineParser(prog="python -m reference", description="Mitsuba golden images of the scene fixtures")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     r = sub.add_parser("render", help="render goldens (golden/NAME/)")
     r.add_argument("names", nargs="*", metavar="NAME", help="fixture names (file stems in the scenes folder)")
     r.add_argument("--all", action="store_true", help="every fixture")

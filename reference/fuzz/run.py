@@ -30,18 +30,10 @@ MAX_COUNT = 100000
 MAX_SIZE = 1024
 
 
-class OneLineParser(argparse.ArgumentParser):
-    """Bad arguments: one line on stderr naming the problem, exit status 2."""
-
-    def error(self, message):
-        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
-
-
 def add_parser(sub) -> argparse.ArgumentParser:
     """The ``fuzz`` subcommand of ``python -m reference``."""
     p = sub.add_parser("fuzz", help="differential scene fuzzer: random fixtures, impl vs Mitsuba",
                        description=__doc__.split("\n\n")[1], formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.error = OneLineParser.error.__get__(p)
     p.add_argument("--count", type=int, default=20, help="scenes to draw (default 20)")
     p.add_argument("--seed", type=int, default=0, help="seed; the same seed draws the same scenes")
     p.add_argument("--first", type=int, default=0, help="index of the first scene (to rerun scene K alone)")

@@ -115,3 +115,19 @@ def test_the_harness_gives_each_bad_fixture_an_error_status(corpus, tmp_path):
             assert f"{case.name}.toml" in record["message"]
             key = case.expect[0]
             assert key in record["message"] or (key == "(toml)" and "TOML" in record["message"]), record["message"]
+
+
+@pytest.mark.parametrize("module, argv, message", [
+    ("impl", ["render", "s.toml", "-o", "o.png", "--bogus"], "unrecognized arguments: --bogus"),
+    ("impl", ["render", "scene.toml"], "-o/--output"),
+    ("impl", [], "command"),
+    ("reference", ["render", "--bogus"], "unrecognized arguments: --bogus"),
+    ("reference", ["fuzz", "--count", "x", "--out", "o"], "--count"),
+    ("reference", ["merge-reports"], "required"),
+])
+def test_bad_command_line_arguments_are_one_line_exit_2(module, argv, message, tmp_path):
+    """argparse's own errors print a usage block and then the error: two or more lines. Both
+    command lines keep the one-line rule for bad arguments too."""
+    [result] = run_module_batch(module, [argv], tmp_path)
+    lines = [line for line in result["output"].splitlines() if line.strip()]
+    assert result["code"] == 2 and len(lines) == 1 and message in lines[0], result
