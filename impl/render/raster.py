@@ -220,11 +220,13 @@ def owns_any_row(lo, hi, rows):
 
 # -- stages 4-6, scan: coverage, depth test, fragment output -------------------------------------
 @njit(cache=True, error_model="numpy", inline="always")
-def scan_triangle(tri, poly, i0, i1, i2, rpass, geometry, materials, nfrag, rgba):
+def scan_triangle(tri, poly, i0, i1, i2, r1, r2, rpass, geometry, materials, nfrag, rgba):
     """Coverage of one clockwise screen triangle (polygon vertices i0, i1, i2) at the sample
     centres of the rows this pass owns (edge functions, top-left rule), the depth test on
     camera z, the alpha test, then the fragment output: write the sample buffers, or append to
-    the fragment list when the pass emits. Returns the new fragment count."""
+    the fragment list when the pass emits. Depth and barycentrics come from the polygon's
+    interpolation basis (0, r1, r2) (see :func:`interpolation_basis`). Returns the new fragment
+    count."""
     buf, frags, window, emit = rpass.buf, rpass.frags, rpass.window, rpass.emit
     sx, sy, iw, bary = poly.x, poly.y, poly.inv_w, poly.bary
     wn = buf.depth.shape[1]
@@ -251,8 +253,12 @@ def scan_triangle(tri, poly, i0, i1, i2, rpass, geometry, materials, nfrag, rgba
             e2 = edge_function(x0, y0, x1, y1, cx, cy)
             if e2 < 0.0 or (e2 == 0.0 and not tl2):
                 continue
+            if not (i1 == r1 and i2 == r2):   # not the basis piece: the basis's own
+                e0 = edge_function(sx[r1], sy[r1], sx[r2], sy[r2], cx, cy)
+                e1 = edge_function(sx[r2], sy[r2], sx[0], sy[0], cx, cy)
+                e2 = edge_function(sx[0], sy[0], sx[r1], sy[r1], cx, cy)
             # depth test on camera z = 1 / (interpolated 1/w)
-            q0, q1, q2 = e0 * iw[i0], e1 * iw[i1], e2 * iw[i2]
+            q0, q1, q2 = e0 * iw[0], e1 * iw[r1], e2 * iw[r2]
             s = q0 + q1 + q2
             if not s > 0.0:
                 continue
@@ -261,10 +267,10 @@ def scan_triangle(tri, poly, i0, i1, i2, rpass, geometry, materials, nfrag, rgba
                 continue
             # perspective-correct barycentrics of the original triangle (15.6), alpha test
             q0, q1, q2 = q0 / s, q1 / s, q2 / s
-            ob1 = q0 * bary[i0, 1] + q1 * bary[i1, 1] + q2 * bary[i2, 1]
-            ob2 = q0 * bary[i0, 2] + q1 * bary[i1, 2] + q2 * bary[i2, 2]
+            ob1 = q0 * bary[0, 1] + q1 * bary[r1, 1] + q2 * bary[r2, 1]
+            ob2 = q0 * bary[0, 2] + q1 * bary[r1, 2] + q2 * bary[r2, 2]
             if tri.cutoff > 0.0 or emit:
-                ob0 = q0 * bary[i0, 0] + q1 * bary[i1, 0] + q2 * bary[i2, 0]
+                ob0 = q0 * bary[0, 0] + q1 * bary[r1, 0] + q2 * bary[r2, 0]
                 alpha = fragment_alpha(materials, tri.obj, ob0, ob1, ob2, tri.ia, tri.ib, tri.ic,
                                        geometry.uvs, rgba)
                 if alpha < tri.cutoff:
@@ -283,6 +289,23 @@ def scan_triangle(tri, poly, i0, i1, i2, rpass, geometry, materials, nfrag, rgba
                 buf.b1[py, px] = ob1
                 buf.b2[py, px] = ob2
     return nfrag
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def interpolation_basis(poly, n):
+    """(r1, r2): the fan triangle (0, r1, r2) of largest area of the screen polygon, oriented
+    clockwise. 1/w and b/w are affine in screen space over the whole polygon (15.6), so every fan
+    piece gives the same depth and barycentrics exactly; but a piece of rounding-noise area (two
+    clip vertices a few ulps apart where an edge crosses two clip planes at one point, a frustum
+    corner) has noise for edge functions. So every piece interpolates with this one."""
+    r1, r2 = 1, 2
+    best = 0.0
+    for f in range(1, n - 1):
+        area = signed_area(poly.x[0], poly.y[0], poly.x[f], poly.y[f], poly.x[f + 1], poly.y[f + 1])
+        if abs(area) > best:
+            best = abs(area)
+            r1, r2 = (f, f + 1) if area > 0.0 else (f + 1, f)
+    return r1, r2
 
 
 @njit(cache=True, error_model="numpy")
@@ -340,6 +363,7 @@ def rasterize_rows(geometry, materials, tri_list, rpass, marks, screen, poly, rg
             if n < 3:
                 continue
         counted = not counts
+        r1, r2 = interpolation_basis(poly, n)
         for f in range(1, n - 1):   # the screen polygon as a fan of triangles
             i0, i1, i2 = 0, f, f + 1
             area = signed_area(poly.x[i0], poly.y[i0], poly.x[i1], poly.y[i1], poly.x[i2], poly.y[i2])
@@ -354,7 +378,8 @@ def rasterize_rows(geometry, materials, tri_list, rpass, marks, screen, poly, rg
                 marks.vert_used[tri.ia] = 1
                 marks.vert_used[tri.ib] = 1
                 marks.vert_used[tri.ic] = 1
-            nfrag = scan_triangle(tri, poly, i0, i1, i2, rpass, geometry, materials, nfrag, rgba)
+            nfrag = scan_triangle(tri, poly, i0, i1, i2, r1, r2, rpass, geometry, materials, nfrag,
+                                  rgba)
     return drawn, nfrag
 
 
