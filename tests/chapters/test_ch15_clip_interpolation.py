@@ -4,8 +4,8 @@ polygon then has a piece of rounding-noise area. Depth and barycentrics must com
 well-conditioned triangle of the polygon, not from that piece's edge functions (which are noise).
 Oracle: the float64 ray-plane intersection at each covered pixel centre (camera at the origin
 looking down +z, fov 90: the pixel-centre ray of pixel (i, j) in a W x H image is
-(u, v, 1) with u = 2 (i + 0.5) / W - 1 and v = 1 - 2 (j + 0.5) / H; its camera z on the plane
-n . p = d is d / (n . (u, v, 1)))."""
+(u / zoom_x, v / zoom_y, 1) with u = 2 (i + 0.5) / W - 1 and v = 1 - 2 (j + 0.5) / H; its camera
+z on the plane n . p = d is d / (n . ray))."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -43,26 +43,35 @@ def to_clip(points, near=0.1, far=50.0):
     return np.c_[p, np.ones(len(p))] @ clip_matrix(1.0, 1.0, near, far)
 
 
-def test_clipped_corridor_wall_depth_at_the_frustum_corner():
-    # the six pixels of the right wall along its top corner edge (i + j = 63) where the corner
-    # edge reaches the image corner: the plane x = 1 at u = 2 (i + 0.5) / 64 - 1 gives z = 1 / u
+def corridor_planes():
+    """Object id -> (normal, offset) of ch15_clip_corridor's five planes (n . p = d)."""
+    return {1: ((1.0, 0.0, -0.25), 0.825), 2: ((-1.0, 0.0, -0.25), 0.825), 3: ((0.0, -1.0, 0.0), 0.825),
+            4: ((0.0, 1.0, 0.0), 0.825), 5: ((0.0, 0.0, 1.0), 8.8)}
+
+
+def test_clipped_corridor_depth_along_a_corner_edge():
+    # pixels (i, i) on the top-left corner edge, which starts at the image corner (0, 0), where
+    # the old fan piece of rounding-noise area gave e.g. 5.168 for 3.985 at (69, 69). The ceiling
+    # y = 0.825 seen along v = y/z = 0.75 (1 - (j + 0.5) / 96) is at z = 0.825 / v; the left
+    # wall is equally near there (a tie), so either may be reported, at that depth.
     result = render(load_scene(SCENE))
     depth, oid = result.gbuffer["depth"], result.gbuffer["object_id"]
-    for i, j in [(41, 22), (40, 23), (39, 24), (38, 25), (37, 26), (36, 27)]:
-        exact = 1.0 / ((i + 0.5) * 2.0 / 64 - 1.0)          # 3.3684... at (41, 22)
-        assert oid[j, i] in (1, 4), (i, j, oid[j, i])       # right wall or ceiling (a tie)
-        assert abs(depth[j, i] - exact) <= GBUFFER_RTOL * exact, (i, j, depth[j, i], exact)
+    assert result.gbuffer["depth"].shape == (192, 256)
+    for i in (0, 1, 59, 60, 61, 69, 70, 72, 74):
+        exact = 0.825 / (0.75 * (1.0 - (i + 0.5) / 96.0))       # 3.9849... at (69, 69)
+        assert oid[i, i] in (2, 4), (i, oid[i, i])
+        assert abs(depth[i, i] - exact) <= GBUFFER_RTOL * exact, (i, depth[i, i], exact)
 
 
 def test_clipped_corridor_every_covered_pixel_on_its_plane():
     result = render(load_scene(SCENE))
     depth, oid = result.gbuffer["depth"].astype(np.float64), result.gbuffer["object_id"]
-    planes = {1: ((1, 0, 0), 1.0), 2: ((-1, 0, 0), 1.0), 3: ((0, -1, 0), 1.0),
-              4: ((0, 1, 0), 1.0), 5: ((0, 0, 1), 8.0)}
-    for obj, (n, d) in planes.items():
+    h, w = depth.shape
+    for obj, (n, d) in corridor_planes().items():
         mask = oid == obj
-        assert mask.sum() >= 60, obj     # the back wall covers 8 x 8 pixels
-        exact = ray_depth(np.array(n, float), d, 64, 64)[mask]
+        assert mask.sum() >= 2000, obj
+        normal = np.array(n) * np.array([1.0, 0.75, 1.0])    # zoom_y = 4/3: y/z = 0.75 v
+        exact = ray_depth(normal, d, w, h)[mask]
         assert np.all(np.abs(depth[mask] - exact) <= GBUFFER_RTOL * exact), obj
 
 
