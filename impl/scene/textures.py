@@ -120,9 +120,11 @@ def read_texture(path: Path, max_pixels: int | None = None) -> np.ndarray:
 
     config = oiio.ImageSpec()
     config.attribute("oiio:UnassociatedAlpha", 1)
-    inp = oiio.ImageInput.open(str(path), config)
+    printed = []
+    with native_stderr(printed):              # libpng prints a damaged header's error itself
+        inp = oiio.ImageInput.open(str(path), config)
     if inp is None:                      # one line: libpng's reasons come with newlines
-        reason = " ".join(oiio.geterror().split()) or "not a readable image"
+        reason = " ".join((oiio.geterror() or "".join(printed)).split()) or "not a readable image"
         raise ValueError(f"cannot read image {path}: {reason}")
     try:
         spec = inp.spec()
@@ -133,8 +135,7 @@ def read_texture(path: Path, max_pixels: int | None = None) -> np.ndarray:
                              f"{spec.nchannels} channels, depth {spec.depth}")
         base = str(spec.format)
         fmt, scale = {"uint8": ("uint8", 255.0), "uint16": ("uint16", 65535.0)}.get(base, ("float", 1.0))
-        printed = []
-        with native_stderr(printed):          # libpng prints a damaged file's error itself
+        with native_stderr(printed):          # and a damaged body's
             data = inp.read_image(0, 0, 0, spec.nchannels, fmt)
         errors = inp.geterror()
     finally:
