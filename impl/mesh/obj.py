@@ -160,7 +160,7 @@ def _faces(text: str, count: int, before: np.ndarray):
     columns = {0: (0,), 1: (0, 1), 2: (0, 2) if doubled else (0, 1, 2)}.get(slashes)
     tokens = len(text.split())
     if (columns is None or corners < 3 or text.count("/") != slashes * tokens
-            or text.count("//") != (tokens if doubled else 0)):
+            or text.count("//") != (tokens if doubled else 0) or not _uniform_corners(text, slashes, doubled)):
         return None                                       # mixed corner formats: the line parser
     plain = text.replace("//", " ").replace("/", " ")
     values = _table(plain, count)
@@ -185,6 +185,27 @@ def _faces(text: str, count: int, before: np.ndarray):
         if np.any(out[:, c] < 0):
             return None
     return out, counts
+
+
+_BLANK = np.zeros(256, bool)
+_BLANK[[ord(" "), ord("\t"), ord("\r"), ord("\n")]] = True
+
+
+def _uniform_corners(text: str, slashes: int, doubled: bool) -> bool:
+    """Whether every corner of every face line has the first corner's number of slashes (and
+    of ``//``). Counting slashes over the whole text lets malformed corners cancel out
+    (``1/2/3/1 2/3 1/2/3`` has 2 per corner on average); this counts them per corner."""
+    chars = np.frombuffer(text.encode(), np.uint8)
+    blank = _BLANK[chars]
+    starts = ~blank
+    starts[1:] &= blank[:-1]
+    corner = np.cumsum(starts, dtype=np.int32) - 1
+    tokens = int(corner[-1]) + 1 if len(corner) else 0
+    slash = np.flatnonzero(chars == ord("/"))
+    if np.any(np.bincount(corner[slash], minlength=tokens) != slashes):
+        return False
+    pairs = slash[:-1][np.diff(slash) == 1]
+    return bool(np.all(np.bincount(corner[pairs], minlength=tokens) == (1 if doubled else 0)))
 
 
 def _corner(word: bytes, nv: int, nvt: int, nvn: int) -> tuple[int, int, int]:

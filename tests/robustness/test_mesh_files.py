@@ -192,3 +192,15 @@ def test_unusual_layouts_take_the_line_parser_and_read_the_same(tmp_path):
     a, b = read_mesh(usual), read_mesh(unusual)
     np.testing.assert_array_equal(a.positions, b.positions)
     np.testing.assert_array_equal(a.indices, b.indices)
+
+
+@pytest.mark.parametrize("face", ["1/2/3/1 2/3 1/2/3", "1/1/1/1 2/2 3/3/3", "3/3 1/1/1/1 2/2/2"])
+def test_malformed_corners_that_cancel_out_in_a_slash_count_are_refused(tmp_path, face):
+    """The bulk OBJ path checked the total number of slashes only, so corners with too many and
+    too few slashes could average out and be read as wrong (in-range) indices instead of refused."""
+    text = ("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvn 0 0 1\nvn 0 0 1\n"
+            "vn 0 0 1\n" + "f 1/1/1 2/2/2 3/3/3\n" * 3 + f"f {face}\n")
+    path = tmp_path / "cancel.obj"
+    path.write_text(text)
+    with pytest.raises(MeshFileError, match="bad face corner"):
+        read_mesh(path)
