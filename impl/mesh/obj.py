@@ -158,9 +158,7 @@ def _faces(text: str, count: int, before: np.ndarray):
     first = text[:text.find("\n")].split()
     corners, slashes, doubled = len(first), first[0].count("/") if first else 0, "//" in first[0] if first else False
     columns = {0: (0,), 1: (0, 1), 2: (0, 2) if doubled else (0, 1, 2)}.get(slashes)
-    tokens = len(text.split())
-    if (columns is None or corners < 3 or text.count("/") != slashes * tokens
-            or text.count("//") != (tokens if doubled else 0) or not _uniform_corners(text, slashes, doubled)):
+    if columns is None or corners < 3 or not _uniform_corners(text, slashes, doubled):
         return None                                       # mixed corner formats: the line parser
     plain = text.replace("//", " ").replace("/", " ")
     values = _table(plain, count)

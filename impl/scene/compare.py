@@ -138,8 +138,8 @@ DEFAULT_GATES: dict[str, tuple[Gate, ...]] = {
              "pixels whose object ids differ, ties excluded (tie_pixels, ties.py); measured "
              "worst 8e-5 (ch15_ssaa); a 1 px shift mismatches whole outlines"),
         Gate("depth_bad_fraction", "max", 1e-3, 0.0, "fraction of id-agreeing untied pixels",
-             "pixels whose relative depth error exceeds depth_tolerance; measured worst 3.7e-4 "
-             "(ch15_alpha_test, grazing plane); a 1 px shift: 0.8"),
+             "pixels whose relative depth error exceeds depth_tolerance; measured worst 0 "
+             "since the on-line ray walk (was 3.7e-4, ch15_alpha_test); a 1 px shift: 0.8"),
         Gate("normal_bad_fraction", "max", 1e-3, 0.0, "fraction of id-agreeing untied pixels",
              "pixels whose shading-normal angle error exceeds normal_tolerance_deg (flat-shading "
              "ties on shared edges); measured worst 0"),
