@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .frames import camera_frame
+from .coordinate_frames import camera_frame
 
 
 def _dot(a, b):

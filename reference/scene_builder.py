@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .frames import CameraFrame, camera_frame, object_placement
+from .coordinate_frames import CameraFrame, camera_frame, object_placement
 from .variant import mitsuba
 
 

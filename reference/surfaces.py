@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from .raycast import KEEP, SKIP, STOP
-from .texture import material_albedo_alpha
+from .texture_lookup import material_albedo_alpha
 
 
 def front_facing(n: np.ndarray, d: np.ndarray) -> np.ndarray:

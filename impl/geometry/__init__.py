@@ -7,10 +7,10 @@ a length).  A plane or 2D line is ``(n, d)`` with ``p·n = d``.  A box is ``(box
 A miss is ``t = inf`` with a boolean ``hit`` mask; malformed input raises ``ValueError``.
 
 Modules: :mod:`.ray`, :mod:`.line` (12.2), :mod:`.sphere` (12.3), :mod:`.aabb` (12.4),
-:mod:`.plane` (12.5), :mod:`.triangle` (12.6), :mod:`.polygon` (12.7), :mod:`.polygon_topology`
+:mod:`.plane` (12.5), :mod:`.triangle` (12.6), :mod:`.polygon` (12.7), :mod:`.simple_polygon`
 (12.7.1-12.7.2), :mod:`.closest` (13.1-13.5), :mod:`.intersect_lines` (13.7, 13.8, 13.11), :mod:`.intersect_ray` (13.9, 13.12,
 13.16), :mod:`.intersect_sphere` (13.13-13.15), :mod:`.intersect_aabb` (13.10, 13.18),
-:mod:`.aabb3` (the AABB3 class, 13.20), :mod:`.batched` (many rays x triangles / boxes).
+:mod:`.aabb_class` (the AABB3 class, 13.20), :mod:`.batched` (many rays x triangles / boxes).
 """
 
 from impl._lazy import lazy_exports
@@ -19,7 +19,7 @@ from impl._lazy import lazy_exports
 __getattr__, __dir__ = lazy_exports(__name__, {
     '.aabb': ('aabb_bounding_sphere', 'aabb_center', 'aabb_contains', 'aabb_corners', 'aabb_from_points',
         'aabb_is_empty', 'aabb_radius', 'aabb_size', 'split_affine', 'transform_aabb'),
-    '.aabb3': ('AABB3', 'intersect_aabbs', 'intersect_moving_aabb'),
+    '.aabb_class': ('AABB3', 'intersect_aabbs', 'intersect_moving_aabb'),
     '.batched': ('BoxHits', 'NearestTriangleHits', 'TriangleHits', 'intersect_rays_aabbs',
         'intersect_rays_triangles', 'nearest_triangle_hits'),
     '.closest': ('closest_point_on_aabb', 'closest_point_on_line', 'closest_point_on_plane',

@@ -1,7 +1,7 @@
 """Axis-aligned bounding boxes, 12.4, as batched ``(box_min, box_max)`` arrays of shape (..., 3).
 
 A box is empty when ``min > max`` on some axis (12.4.2, 13.20 ``isEmpty``).  The book's class
-``AABB3`` (13.20) is :class:`impl.geometry.aabb3.AABB3`, which wraps these functions.
+``AABB3`` (13.20) is :class:`impl.geometry.aabb_class.AABB3`, which wraps these functions.
 """
 
 import numpy as np

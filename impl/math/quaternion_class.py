@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from .vector3 import Vector3
+from .vector_class import Vector3
 
 __all__ = ["Quaternion", "K_QUATERNION_IDENTITY", "dot_product", "slerp", "conjugate", "pow"]
 

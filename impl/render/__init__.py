@@ -7,7 +7,7 @@
     result.gbuffer["depth"]       # camera-space z, inf on the background (impl.scene.results)
     write_image("teapot.exr", result, "normal")
 
-Modules: ``camera`` (15.1-15.2 window, pixel aspect, zoom/fov, view matrix), ``transform``
+Modules: ``camera`` (15.1-15.2 window, pixel aspect, zoom/fov, view matrix), ``placement``
 (model->world), ``clip`` (eq. 15.4/15.5, outcodes, Sutherland-Hodgman 15.9.2), ``screen``
 (eq. 15.6), ``cull`` (15.9.1), ``raster`` (15.10 coverage/depth kernel), ``shading`` (15.4
 lighting and fog), ``texture`` (15.6), ``fragment`` (per-fragment shading kernel), ``pipeline``

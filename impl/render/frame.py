@@ -23,7 +23,7 @@ from impl.render.layout import (CULL_MODES, O_CULL, O_CUTOFF, O_DIFFUSE, O_HAS_U
                                 Geometry, Materials)
 from impl.render.pattern import BARYCENTRIC_COLOURS, barycentric_affine
 from impl.render.texture import pack_textures
-from impl.render.transform import Placements, place_objects, transform_objects
+from impl.render.placement import Placements, place_objects, transform_objects
 
 __all__ = ["Frame", "pack_frame_geometry", "scene_placements"]
 
@@ -75,7 +75,7 @@ class Frame:
 
 
 def scene_placements(scene) -> Placements:
-    """:func:`impl.render.transform.place_objects` of all of ``scene.objects``, memoised per
+    """:func:`impl.render.placement.place_objects` of all of ``scene.objects``, memoised per
     objects tuple (LRU of 8)."""
     key = id(scene.objects)
     hit = _PLACEMENTS.get(key)

@@ -4,7 +4,7 @@
 ``load_scene(path, root=None) -> Scene``, ``list_fixtures(root="tests/scenes")``,
 ``read_document(path)`` (the checked TOML document alone) and ``SceneError`` are the public
 entry points; limits are in :mod:`impl.scene.limits`, the ``[visibility]`` and ``[compare]``
-tables in :mod:`impl.scene.visibility` and :mod:`impl.scene.compare`; the format is described in tests/scenes/README.md.
+tables in :mod:`impl.scene.visibility_table` and :mod:`impl.scene.compare_table`; the format is described in tests/scenes/README.md.
 """
 from .errors import SceneError
 from .loader import list_fixtures, load_scene, read_document

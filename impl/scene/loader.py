@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .compare import validate as validate_compare
+from .compare_table import validate as validate_compare
 from .errors import SceneError
 from .files import file_problem
 from .limits import FIXTURE_BYTES, MAX_NESTING
@@ -23,8 +23,8 @@ from .pbr_rules import check_lit_per_point, check_nothing_culled_in_view
 from .schema import Checker
 from .sections import (parse_ambient, parse_camera, parse_fog, parse_header, parse_image,
                        parse_light, parse_lighting, parse_pbr)
-from .textures import BUILTIN_VERSION
-from .visibility import check_rooms, parse_visibility
+from .texture_images import BUILTIN_VERSION
+from .visibility_table import check_rooms, parse_visibility
 
 TOP_LEVEL_KEYS = {"scene", "image", "camera", "ambient", "lighting", "fog", "objects", "lights",
                   "pbr", "compare", "visibility"}

@@ -23,7 +23,7 @@ from .model import BarycentricPattern, Material, Object, Texture
 from .errors import SceneError
 from .schema import Checker
 from .sections import parse_orientation
-from .textures import BUILTINS, TexturePixelsError, builtin, read_texture
+from .texture_images import BUILTINS, TexturePixelsError, builtin, read_texture
 
 GENERATOR_NAMES = tuple(sorted(GENERATORS))     # the fixture format's mesh names: box, cone, ..., torus
 INLINE_KINDS = ("triangles", "strip", "fan")

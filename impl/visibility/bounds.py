@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from impl.render.transform import object_rotation, object_rotations
+from impl.render.placement import object_rotation, object_rotations
 
 __all__ = ["world_vertices", "object_boxes"]
 

@@ -2,7 +2,7 @@
 
 ``[visibility]`` keys (all optional except ``method``; ``select_objects(scene, **overrides)``
 overrides them). Their defaults and checks are defined once, in
-:data:`impl.scene.visibility.METHODS` (the loader validates the fixture's table with it);
+:data:`impl.scene.visibility_table.METHODS` (the loader validates the fixture's table with it);
 :data:`METHODS` here adds each method's builder and query:
 
 =============  =============================================================================
@@ -43,10 +43,10 @@ import numpy as np
 
 from impl.geometry import aabb_bounding_sphere
 from impl.render import render
-from impl.render.transform import object_rotations
+from impl.render.placement import object_rotations
 from impl.scene.limits import MAX_GRID_CELLS
 from impl.scene.schema import Checker
-from impl.scene.visibility import METHODS as METHOD_SPECS, check_rooms, parse_visibility, resolved
+from impl.scene.visibility_table import METHODS as METHOD_SPECS, check_rooms, parse_visibility, resolved
 
 from .bounds import object_boxes, world_vertices
 from .frustum import boxes_visible, frustum_corners, spheres_visible
@@ -206,7 +206,7 @@ def _portals(f: Frame):
 
 @dataclass(frozen=True)
 class Method:
-    """One culling method: its keys (with defaults and checks, ``impl.scene.visibility``), the
+    """One culling method: its keys (with defaults and checks, ``impl.scene.visibility_table``), the
     builder of its camera-independent structure and the per-frame query."""
     keys: dict
     build: Callable

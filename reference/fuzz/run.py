@@ -1,7 +1,7 @@
 """``python -m reference fuzz``: draw, judge, shrink, write.
 
 For scene k of the seed (k = first .. first + count - 1) the fixture is drawn
-(:func:`.generator.draw_fixture`), written into a temporary work folder beside the fuzzer's
+(:func:`.random_fixtures.draw_fixture`), written into a temporary work folder beside the fuzzer's
 meshes and textures, and judged (:func:`.judge.judge`). For every scene that does not pass,
 DIR receives ``NAME.toml`` (the fixture), ``NAME_shrunk.toml`` (greedily shrunk while it still
 fails one of the same passes, or the same way for errors), their scene pages in ``DIR/report/``
@@ -21,8 +21,8 @@ from pathlib import Path
 
 from impl.atomic import write_bytes
 
-from . import generator
-from .generator import FEATURES, Options, draw_fixture, fixture_name, to_toml
+from . import random_fixtures
+from .random_fixtures import FEATURES, Options, draw_fixture, fixture_name, to_toml
 from .judge import DEFAULT_RENDERER, Verdict, judge, load_callable, write_pages
 from .shrink import shrink
 
@@ -88,11 +88,11 @@ def write_atomic(path: Path, data: bytes | str) -> None:
 
 
 def write_assets(folder: Path) -> None:
-    """The meshes and textures the drawn fixtures reference (generator.MESH_FILES, FILE_TEXTURES)."""
+    """The meshes and textures the drawn fixtures reference (random_fixtures.MESH_FILES, FILE_TEXTURES)."""
     from reference.exr import write_png
-    for rel, text in generator.generated_meshes().items():
+    for rel, text in random_fixtures.generated_meshes().items():
         write_atomic(folder / rel, text)
-    for rel, texels in generator.generated_textures().items():
+    for rel, texels in random_fixtures.generated_textures().items():
         path = folder / rel
         path.parent.mkdir(parents=True, exist_ok=True)
         write_png(path, texels)                # atomic (impl.atomic.write_image)

@@ -43,7 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from reference.frames import camera_frame, object_placement
+from reference.coordinate_frames import camera_frame, object_placement
 
 TIE_KINDS = ("surface", "edge", "texel", "subsample")
 

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..book_shading import shade_object
 from ..raycast import film_positions, trace
-from ..texture import material_albedo_alpha
+from ..texture_lookup import material_albedo_alpha
 from ..surfaces import classifier
 
 

@@ -12,7 +12,7 @@ from impl.scene.results import GBUFFER_CHANNELS
 
 from ..raycast import film_positions, trace
 from ..surfaces import classifier
-from ..texture import material_albedo_alpha
+from ..texture_lookup import material_albedo_alpha
 
 
 def render_gbuffer(scene, built, be=None) -> dict[str, np.ndarray]:

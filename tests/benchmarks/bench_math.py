@@ -19,7 +19,7 @@ from scipy.spatial.transform import Rotation as R
 
 from _timing import median_of
 from impl.math import Matrix4x3, Quaternion, Vector3, euler, quaternion as Q
-from impl.math.vector3 import cross_product
+from impl.math.vector_class import cross_product
 
 OUT = Path(__file__).resolve().parent / "results" / "math.md"
 

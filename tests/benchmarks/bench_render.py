@@ -36,7 +36,7 @@ from impl.render.layout import (OBJ_FLOAT_COLUMNS, OBJ_INT_COLUMNS, O_CULL, O_OP
 from impl.render.pattern import BARYCENTRIC_COLOURS  # noqa: E402
 from impl.render.raster import rasterize  # noqa: E402
 from impl.render.texture import pack_textures  # noqa: E402
-from impl.render.transform import model_to_world  # noqa: E402
+from impl.render.placement import model_to_world  # noqa: E402
 from impl.scene.model import (Camera, Fog, Image, Light, Lighting, Material, Object,  # noqa: E402
                               Scene)
 

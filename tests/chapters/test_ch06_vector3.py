@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from impl.math import vector as V
-from impl.math.vector3 import K_ZERO_VECTOR, Vector3, cross_product, distance, vector_mag
+from impl.math.vector_class import K_ZERO_VECTOR, Vector3, cross_product, distance, vector_mag
 
 finite = st.floats(-1e250, 1e250, allow_nan=False, allow_infinity=False)
 

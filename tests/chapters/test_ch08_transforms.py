@@ -192,8 +192,8 @@ COLS = ("linear", "affine", "invertible", "angle_preserving", "orthogonal", "rig
 
 
 def _h(m, t=(0.0, 0.0, 0.0)):
-    from impl.math import matrix4
-    return matrix4.from_linear(m, t)
+    from impl.math import homogeneous
+    return homogeneous.from_linear(m, t)
 
 
 TABLE = {   # name: (4x4 homogeneous matrix, expected Y set, det)

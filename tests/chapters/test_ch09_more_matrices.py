@@ -9,7 +9,7 @@ from hypothesis import given, settings, strategies as st
 from hypothesis.extra.numpy import arrays
 
 from impl.math import matrix as Mx
-from impl.math import matrix4 as H
+from impl.math import homogeneous as H
 from impl.math import transform as T
 from impl.math import vector as V
 

@@ -7,7 +7,7 @@ import pytest
 from impl.math import euler as E
 from impl.math import mathutil as MU
 from impl.math import matrix as M
-from impl.math import matrix4 as H
+from impl.math import homogeneous as H
 from impl.math import quaternion as Q
 from impl.math import transform as T
 from impl.math import vector as V
@@ -34,12 +34,12 @@ CALLS = {
     "transform.project_plane": lambda: T.project_plane(v), "transform.reflect": lambda: T.reflect(v),
     "transform.shear_xy": lambda: T.shear_xy(t, t), "transform.rotation_2d": lambda: T.rotation_2d(t),
     "transform.shear_x_2d": lambda: T.shear_x_2d(t), "transform.compose": lambda: T.compose(m, m),
-    "matrix4.translation": lambda: H.translation(v), "matrix4.from_linear": lambda: H.from_linear(m, v),
-    "matrix4.transform_points": lambda: H.transform_points(v, H.translation(v)),
-    "matrix4.transform_directions": lambda: H.transform_directions(v, H.translation(v)),
-    "matrix4.about_point": lambda: H.about_point(m, v), "matrix4.perspective_projection": lambda: H.perspective_projection(f(2)),
-    "matrix4.project_points": lambda: H.project_points(v, f(2)),
-    "matrix4.affine_inverse": lambda: H.affine_inverse(H.from_linear(m, v)),
+    "homogeneous.translation": lambda: H.translation(v), "homogeneous.from_linear": lambda: H.from_linear(m, v),
+    "homogeneous.transform_points": lambda: H.transform_points(v, H.translation(v)),
+    "homogeneous.transform_directions": lambda: H.transform_directions(v, H.translation(v)),
+    "homogeneous.about_point": lambda: H.about_point(m, v), "homogeneous.perspective_projection": lambda: H.perspective_projection(f(2)),
+    "homogeneous.project_points": lambda: H.project_points(v, f(2)),
+    "homogeneous.affine_inverse": lambda: H.affine_inverse(H.from_linear(m, v)),
     "quaternion.negate": lambda: Q.negate(q), "quaternion.magnitude": lambda: Q.magnitude(q),
     "quaternion.normalize": lambda: Q.normalize(q), "quaternion.conjugate": lambda: Q.conjugate(q),
     "quaternion.inverse": lambda: Q.inverse(q), "quaternion.difference": lambda: Q.difference(q, q),

@@ -12,10 +12,10 @@ import pytest
 from impl.math import EulerAngles, Matrix4x3, Quaternion, RotationMatrix, Vector3
 from impl.math import euler as E
 from impl.math import mathutil as MU
-from impl.math import matrix4 as H
+from impl.math import homogeneous as H
 from impl.math import quaternion as Q
 from impl.math import transform as T
-from impl.math import matrix4x3 as M43
+from impl.math import affine_class as M43
 from impl.math import quaternion_class as QC
 
 TOL = 1e-12
@@ -64,7 +64,7 @@ def test_euler_angles_basics():
 
 def test_euler_angles_identity_constant():
     """Listing 11.2's kEulerAnglesIdentity = (0, 0, 0): the identity orientation in every form."""
-    from impl.math.euler_angles import K_EULER_ANGLES_IDENTITY as K
+    from impl.math.euler_class import K_EULER_ANGLES_IDENTITY as K
     assert (K.heading, K.pitch, K.bank) == (0.0, 0.0, 0.0) and K == EulerAngles()
     assert RotationMatrix().setup(K).to_array().tolist() == np.eye(3).tolist()
     q = Quaternion().set_to_rotate_object_to_inertial(K)

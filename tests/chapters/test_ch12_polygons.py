@@ -4,7 +4,7 @@ convexity tests (listing 12.4 and the vertex-normal test) and fanning."""
 import numpy as np
 import pytest
 
-from impl.geometry import polygon_topology as topo
+from impl.geometry import simple_polygon as topo
 
 from impl.geometry import (
     angle_sum,

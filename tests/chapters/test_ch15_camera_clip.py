@@ -100,7 +100,7 @@ def test_world_to_clip_composes_view_and_clip_matrices():
 def test_minimal_clip_matrix_gives_projection():
     """15.3.3: the minimal matrix (eq. 9.13 with d = 1) maps [x y z 1] to (x/z, y/z, 1); the clip
     matrices keep its job (a), w = z, and scale x, y by the zoom (job (b))."""
-    from impl.math import matrix4 as H
+    from impl.math import homogeneous as H
     minimal = H.perspective_projection(1.0)
     np.testing.assert_array_equal(minimal, [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 1], [0, 0, 0, 0]])
     p = np.array([2.0, 3.0, 4.0])

@@ -352,7 +352,7 @@ def _reference_packing(objs):
     """Object by object with model_to_world (the one-object placement of 15.3.1): joint
     positions, normals, triangles -- what the batched packing must reproduce."""
     from impl.mesh.normals import face_normals
-    from impl.render.transform import model_to_world
+    from impl.render.placement import model_to_world
     pos, nrm, tris, nv = [], [], [], 0
     for obj in objs:
         p, n, _, mirrored = model_to_world(obj)

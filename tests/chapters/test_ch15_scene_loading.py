@@ -10,7 +10,7 @@ import pytest
 
 from impl.scene import Scene, SceneError, list_fixtures, load_scene
 from impl.scene.loader import is_convex
-from impl.scene.textures import BUILTINS, MARKER_COLOR, QUADRANT_COLORS, checker, cutout, quadrants, uvgrid
+from impl.scene.texture_images import BUILTINS, MARKER_COLOR, QUADRANT_COLORS, checker, cutout, quadrants, uvgrid
 
 SCENES = Path(__file__).resolve().parents[1] / "scenes"
 FIXTURES = list_fixtures(SCENES)

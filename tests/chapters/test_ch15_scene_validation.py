@@ -331,7 +331,7 @@ def test_absolute_path_is_rejected(tmp_path):
 
 def test_root_allows_sibling_folders_inside_it(tmp_path):
     """With root = the fixtures folder, a fixture in a subfolder may use ../textures/..."""
-    from impl.scene.textures import quadrants
+    from impl.scene.texture_images import quadrants
 
     import OpenImageIO as oiio
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from reference.texture import material_albedo_alpha
+from reference.texture_lookup import material_albedo_alpha
 
 PAIRS_PER_CHUNK = 1 << 21
 

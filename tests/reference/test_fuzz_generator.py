@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from impl.scene import load_scene
-from reference.fuzz.generator import FEATURES, Options, draw_fixture, fixture_name, to_toml
+from reference.fuzz.random_fixtures import FEATURES, Options, draw_fixture, fixture_name, to_toml
 from reference.fuzz.run import write_assets
 from reference.fuzz.shrink import candidates, shrink
 

@@ -1,4 +1,4 @@
-"""reference.frames and the Mitsuba camera: rotations from the book vs Mitsuba's transforms,
+"""reference.coordinate_frames and the Mitsuba camera: rotations from the book vs Mitsuba's transforms,
 the projection of every pixel centre, pixel aspect, and the independence of `reference`."""
 import ast
 from pathlib import Path
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import refscenes as rs
-from reference.frames import camera_frame, euler_object_to_world, object_placement, quaternion_matrix
+from reference.coordinate_frames import camera_frame, euler_object_to_world, object_placement, quaternion_matrix
 from reference.variant import mitsuba
 
 REFERENCE = Path(__file__).resolve().parents[2] / "reference"

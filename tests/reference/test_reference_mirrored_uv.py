@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from impl.scene import load_scene
-from reference.frames import camera_frame
+from reference.coordinate_frames import camera_frame
 from reference.passes.gbuffer import render_gbuffer
 from reference.raycast import backend
 from reference.scene_builder import build_scene

@@ -7,7 +7,7 @@ import refscenes as rs
 from reference.passes.book import render_book
 from reference.passes.gbuffer import render_gbuffer
 from reference.scene_builder import build_scene
-from reference.texture import sample
+from reference.texture_lookup import sample
 from reference.variant import mitsuba
 
 WHITE_AMBIENT = dict(ambient=(1, 1, 1), lighting=rs.Lighting(diffuse_term=False, specular_term=False))
@@ -132,7 +132,7 @@ def cube_scene(cull, scale=(1, 1, 1), name="cube"):
 
 
 def test_culling_modes_choose_the_faces_seen_and_continue_the_ray():
-    from reference.frames import camera_frame
+    from reference.coordinate_frames import camera_frame
     forward = camera_frame(rs.camera((0, 0, -4))).forward
     out = {}
     for cull in ("back", "front", "none"):
@@ -292,7 +292,7 @@ def test_barycentric_pattern_colours_each_kind_of_cell():
     of the triangle, of upright and turned copies and of the vertex regions get the table's
     colour, also when lifted off the plane (orthogonal projection)."""
     from impl.scene import BARYCENTRIC_COLOURS
-    from reference.texture import barycentric_pattern
+    from reference.texture_lookup import barycentric_pattern
     tri = np.array([[-1.0, 0.5, -0.6], [-0.2, 0.1, 1.0], [1.2, -0.3, -0.4]])
     cells = [((1 / 3, 1 / 3, 1 / 3), 7, 0), ((2 / 3, 2 / 3, -1 / 3), 6, 1), ((-1 / 3, 2 / 3, 2 / 3), 3, 1),
              ((7 / 3, -2 / 3, -2 / 3), 4, 0), ((-2 / 3, 7 / 3, -2 / 3), 2, 0), ((-1 / 3, -1 / 3, 5 / 3), 1, 1),

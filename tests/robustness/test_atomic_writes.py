@@ -206,8 +206,8 @@ def test_the_writer_scan_catches_a_direct_write():
 
 def test_an_rgba_png_stores_its_colours_as_given(tmp_path):
     """OpenImageIO divides a PNG's colours by alpha unless told the data is straight alpha;
-    textures are read straight (impl.scene.textures), so what is written must come back."""
-    from impl.scene.textures import read_texture
+    textures are read straight (impl.scene.texture_images), so what is written must come back."""
+    from impl.scene.texture_images import read_texture
     rgba = np.random.default_rng(1).integers(0, 256, (6, 7, 4), dtype=np.uint8)
     atomic.write_image(tmp_path / "t.png", rgba)
     assert np.array_equal(np.round(read_texture(tmp_path / "t.png") * 255).astype(np.uint8), rgba)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from impl.scene import SceneError, load_scene
-from impl.scene.visibility import METHODS as SPECS
+from impl.scene.visibility_table import METHODS as SPECS
 from impl.visibility.select import METHOD_KEYS, METHODS, select_objects
 from scenes import obj, write_fixture
 
@@ -84,7 +84,7 @@ def test_defaults_come_from_the_table(tmp_path):
     ("[compare.pbr]\nalpha = 0.01\n", "compare.pbr"),
 ])
 def test_bad_compare_tables_fail_when_the_fixture_is_loaded(tmp_path, table, key):
-    from impl.scene.compare import CompareOptionsError
+    from impl.scene.compare_table import CompareOptionsError
     with pytest.raises(CompareOptionsError) as err:
         load_scene(write_fixture(tmp_path, obj() + table))
     assert isinstance(err.value, SceneError) and err.value.key == key, str(err.value)

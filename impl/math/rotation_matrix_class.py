@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from .vector3 import _new as _vec
+from .vector_class import _new as _vec
 
 __all__ = ["RotationMatrix"]
 

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from .vector3 import Vector3, _new as _vec
+from .vector_class import Vector3, _new as _vec
 
 __all__ = ["Matrix4x3", "determinant", "inverse", "get_translation",
            "get_position_from_parent_to_local_matrix", "get_position_from_local_to_parent_matrix"]
@@ -47,7 +47,7 @@ class Matrix4x3:
         return "Matrix4x3(" + ", ".join(f"{n}={getattr(self, n)!r}" for n in _NAMES) + ")"
 
     def to_matrix4(self, dtype=np.float64):
-        """As the 4x4 homogeneous row-vector matrix [[M3x3, 0], [t, 1]] (impl.math.matrix4)."""
+        """As the 4x4 homogeneous row-vector matrix [[M3x3, 0], [t, 1]] (impl.math.homogeneous)."""
         out = np.zeros((4, 4), dtype=dtype)
         out[:4, :3] = np.array([getattr(self, n) for n in _NAMES]).reshape(4, 3)
         out[3, 3] = 1
@@ -90,7 +90,7 @@ class Matrix4x3:
 
     @staticmethod
     def _rotation(orient):
-        from .rotation_matrix import RotationMatrix
+        from .rotation_matrix_class import RotationMatrix
 
         if isinstance(orient, RotationMatrix):
             return orient
