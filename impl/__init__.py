@@ -33,8 +33,11 @@ Vertex normals         A mesh without normals is drawn faceted: every triangle c
 Camera                 Rows right, up, forward of the camera->world rotation. Look-at:
                        forward = normalize(target - eye), right = normalize(up x forward),
                        up' = forward x right; or heading-pitch-bank (eq. 10.22).
-Blending               alpha = opacity x texture alpha; transparent objects (alpha < 1) are
-                       composited in fixture order, ``c = alpha src + (1 - alpha) dst``.
+Blending               alpha = opacity x texture alpha; layered objects (opacity < 1, or
+                       material ``blend`` add / subtract / multiply) are composited after the
+                       opaque surfaces in fixture order: ``c = alpha src + (1 - alpha) dst``,
+                       ``dst + src``, ``dst - src`` or ``src dst``, clamped to [0, 1] with
+                       ``[lighting] clamp`` (15.10).
 Render result          ``color``, the G-buffer channels and ``stats`` of
                        :mod:`impl.scene.results` (shared with ``reference``).
 Batching               Every math function takes arrays of any leading shape, broadcasts, and

@@ -171,9 +171,13 @@ def _quantize(x) -> np.ndarray:
 def _feed(h, x) -> None:
     if dataclasses.is_dataclass(x) and not isinstance(x, type):
         for f in dataclasses.fields(x):
-            if f.name not in ("path", "sha256"):       # where the checkout lives is not content
-                h.update(f.name.encode())
-                _feed(h, getattr(x, f.name))
+            if f.name in ("path", "sha256"):           # where the checkout lives is not content
+                continue
+            value = getattr(x, f.name)
+            if f.metadata.get("hashed_unless_default") and value == f.default:
+                continue                               # a later field at its (old) default
+            h.update(f.name.encode())
+            _feed(h, value)
     elif isinstance(x, (np.ndarray, np.generic)):      # bytes, not repr (stable across numpy versions)
         x = np.asarray(x)
         h.update(f"{x.dtype.str}{x.shape}".encode())
@@ -198,7 +202,9 @@ def _feed(h, x) -> None:
 def scene_content_sha256(scene) -> str:
     """sha256 of everything a renderer reads from the loaded scene (arrays, numbers, strings;
     file paths excluded), so that a change of tessellation code makes a golden stale. Floats are
-    hashed through :func:`_quantize`, so the same fixture hashes the same on every CPU."""
+    hashed through :func:`_quantize`, so the same fixture hashes the same on every CPU. A field
+    marked ``impl.scene.model.HASHED_UNLESS_DEFAULT`` is hashed only when it differs from its
+    default, so adding such a field (its default = the old behaviour) keeps old goldens fresh."""
     h = hashlib.sha256()
     _feed(h, scene)
     return h.hexdigest()

@@ -17,9 +17,10 @@ def front_facing(n: np.ndarray, d: np.ndarray) -> np.ndarray:
 def classifier(scene, *, transparent: str):
     """classify(hits, directions) for :func:`reference.raycast.trace`.
 
-    Culled faces and alpha-tested fragments (alpha < alpha_cutoff) are skipped; objects with
-    opacity < 1 are skipped (``transparent="skip"``, the G-buffer) or recorded
-    (``"keep"``, blended by the book pass); every other hit stops the ray.
+    Culled faces and alpha-tested fragments (alpha < alpha_cutoff) are skipped; layered objects
+    (``Material.layered``: opacity < 1 or a blend mode other than alpha) are skipped
+    (``transparent="skip"``, the G-buffer) or recorded (``"keep"``, blended by the book pass);
+    every other hit stops the ray.
     """
     if transparent not in ("skip", "keep"):
         raise ValueError(f"transparent: expected 'skip' or 'keep', got {transparent!r}")
@@ -34,7 +35,7 @@ def classifier(scene, *, transparent: str):
             culled = {"back": ~front, "front": front, "none": np.zeros_like(front)}[o.cull] & sel
             mat = o.material
             act = np.full(sel.sum(), STOP)
-            if mat.opacity < 1.0:
+            if mat.layered:
                 act[:] = KEEP if transparent == "keep" else SKIP
             if mat.alpha_cutoff > 0.0:
                 _, alpha = material_albedo_alpha(mat, h.uv[sel], h.p[sel])

@@ -4,7 +4,8 @@ object's shading mode (15.4.10: flat = per-triangle values at the centroid with 
 Gouraud = interpolated v_diff / v_spec, eq. 15.16-15.18; Phong = the full model per fragment with
 the renormalised interpolated normal; m_diff times the texture or the barycentric pattern of
 fig. 12.20), apply fog (per vertex and interpolated for Gouraud, per
-fragment otherwise), clamp, and write or alpha-blend (``c = a src + (1 - a) dst``).
+fragment otherwise), clamp, and write or blend (15.10 step 3, :func:`blend_write`: alpha, add,
+subtract or multiply over the colour already there).
 Fog on flat-shaded triangles is per fragment, not per polygon: 15.4.10 defines flat shading by
 its single lighting evaluation, and 15.10's per-pixel step is "lighting, then fog"; one fog value
 per triangle would turn a large floor triangle into one flat fog colour, undoing fog's distance
@@ -18,9 +19,10 @@ import math
 import numpy as np
 from numba import njit
 
-from impl.render.layout import (F_BACKGROUND, F_CLAMP, F_FOG, F_FOG_MODE, FLAT, GOURAUD, O_DIFFUSE,
-                                O_HAS_UV, O_MIRRORED, O_OPACITY, O_PATTERN, O_SHADING, O_SHININESS,
-                                O_SPECULAR, O_TEX, PHONG, SHADING_MODES)
+from impl.render.layout import (BLEND_ADD, BLEND_ALPHA, BLEND_SUBTRACT, F_BACKGROUND, F_CLAMP, F_FOG,
+                                F_FOG_MODE, FLAT, GOURAUD, O_BLEND, O_DIFFUSE, O_HAS_UV, O_MIRRORED,
+                                O_OPACITY, O_PATTERN, O_SHADING, O_SHININESS, O_SPECULAR, O_TEX, PHONG,
+                                SHADING_MODES)
 from impl.render.pattern import pattern_rgb
 from impl.render.shading import fog_at, lighting
 from impl.render.texture import sample_rgba
@@ -43,6 +45,27 @@ def write_background(k, color, frame, want_g, gbuf):
             gbuf.albedo[k, c] = 0.0
         gbuf.uv[k, 0] = 0.0
         gbuf.uv[k, 1] = 0.0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def blend_write(mode, alpha, src, dst, clamp):
+    """One colour component written over ``dst`` (15.10 step 3, "blend with the old colour by
+    alpha (hardware may also add, subtract or multiply)"): BLEND_ALPHA ``a src + (1 - a) dst``,
+    BLEND_ADD ``dst + src``, BLEND_SUBTRACT ``dst - src``, BLEND_MULTIPLY ``src dst``; clamped
+    to [0, 1] when ``clamp`` (a saturating frame buffer; alpha of [0, 1] values needs none).
+    Layers are written in fixture order (then triangle order), each over the result of the
+    ones before: alpha is order-dependent; add and multiply are not (up to rounding), nor is
+    subtract among subtracts when it saturates at 0 (max(0, dst - s1 - s2)); mixing modes is
+    (add then subtract differs from subtract then add where the subtraction saturates)."""
+    if mode == BLEND_ALPHA:
+        return alpha * src + (1.0 - alpha) * dst
+    if mode == BLEND_ADD:
+        out = dst + src
+    elif mode == BLEND_SUBTRACT:
+        out = dst - src
+    else:
+        out = src * dst
+    return min(1.0, max(0.0, out)) if clamp else out
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -111,7 +134,8 @@ def shade_fragment(s, t, b1, b2, target, geometry, materials, lit, rgba, vd, vs)
         lit_c += fog * (frame[F_FOG + c] - lit_c)
         if frame[F_CLAMP] != 0.0:
             lit_c = min(1.0, max(0.0, lit_c))
-        color[s, c] = alpha * lit_c + (1.0 - alpha) * color[s, c] if blend else lit_c
+        color[s, c] = blend_write(obj_int[obj, O_BLEND], alpha, lit_c, color[s, c],
+                                  frame[F_CLAMP] != 0.0) if blend else lit_c
         if want_g:
             gbuf.albedo[s, c] = m_diff
     if want_g:

@@ -17,8 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from impl.mesh.normals import face_normals
-from impl.render.layout import (CULL_MODES, O_CULL, O_CUTOFF, O_DIFFUSE, O_HAS_UV, O_MIRRORED,
-                                O_OPACITY, O_PATTERN, O_SHADING, O_SHININESS, O_SPECULAR, O_TEX,
+from impl.render.layout import (BLEND_MODES, CULL_MODES, O_BLEND, O_CULL, O_CUTOFF, O_DIFFUSE,
+                                O_HAS_UV, O_MIRRORED, O_OPACITY, O_PATTERN, O_SHADING, O_SHININESS,
+                                O_SPECULAR, O_TEX,
                                 OBJ_FLOAT_COLUMNS, OBJ_INT_COLUMNS, SHADING_MODES, DrawnMarks,
                                 Geometry, Materials)
 from impl.render.pattern import BARYCENTRIC_COLOURS, barycentric_affine
@@ -49,7 +50,8 @@ class Frame:
     tex_info: np.ndarray
     patterns: np.ndarray           # (O, 4, 3) affine barycentric map of patterned objects (fig. 12.20)
     opaque: np.ndarray             # (F_opaque,) int64 triangle list in fixture order
-    transparent: np.ndarray        # (F_transparent,) int64 in fixture order
+    transparent: np.ndarray        # (F_transparent,) int64 in fixture order: layered objects
+                                   # (Material.layered: opacity < 1 or a non-alpha blend mode)
     tri_used: np.ndarray = None    # (F,) uint8, set by the rasteriser: triangle drawn
     vert_used: np.ndarray = None   # (V,) uint8, set by the rasteriser: vertex of a drawn triangle
 
@@ -155,8 +157,9 @@ def pack_frame_geometry(scene, order, view_clip) -> Frame:
         v_start = _starts(n_vert)
     obj_int, obj_f, textures, patterns = _materials(objs, place)
     texels, tex_info = pack_textures(textures)
-    if np.any(obj_f[:, O_OPACITY] < 1.0):                  # triangles are in fixture order
-        transparent = (obj_f[:, O_OPACITY] < 1.0)[tri_obj]
+    layered = np.array([o.material.layered for o in objs], bool)
+    if layered.any():                                      # triangles are in fixture order
+        transparent = layered[tri_obj]
         opaque, transparent = np.flatnonzero(~transparent), np.flatnonzero(transparent)
     else:
         opaque, transparent = np.arange(len(tris), dtype=np.int64), np.zeros(0, np.int64)
@@ -209,6 +212,7 @@ def _materials(objs, place):
         obj_int[:, O_HAS_UV] = [o.uvs is not None for o in objs]
         obj_int[:, O_SHADING] = [SHADING_MODES[o.shading] for o in objs]
         obj_int[:, O_MIRRORED] = place.mirrored
+        obj_int[:, O_BLEND] = [BLEND_MODES[m.blend] for m in mats]
         obj_f[:, O_DIFFUSE:O_DIFFUSE + 3] = [m.diffuse for m in mats]
         obj_f[:, O_SPECULAR:O_SPECULAR + 3] = [m.specular for m in mats]
         obj_f[:, O_SHININESS] = [m.shininess for m in mats]

@@ -31,6 +31,10 @@ ATTENUATION_MODELS = {"none": ATTENUATION_NONE, "linear": ATTENUATION_LINEAR,
 #: fog distance (15.4.9) and specular model (15.4.3)
 FOG_OFF, FOG_RADIAL, FOG_DEPTH = 0, 1, 2
 SPECULAR_BLINN, SPECULAR_PHONG = 0, 1
+#: frame-buffer write of layered objects (15.10 step 3; impl.scene.model.Material.blend)
+BLEND_ALPHA, BLEND_ADD, BLEND_SUBTRACT, BLEND_MULTIPLY = 0, 1, 2, 3
+BLEND_MODES = {"alpha": BLEND_ALPHA, "add": BLEND_ADD, "subtract": BLEND_SUBTRACT,
+               "multiply": BLEND_MULTIPLY}
 #: texture filter and wrap modes (15.6)
 FILTER_NEAREST, FILTER_BILINEAR = 0, 1
 FILTERS = {"nearest": FILTER_NEAREST, "bilinear": FILTER_BILINEAR}
@@ -38,8 +42,8 @@ WRAP_REPEAT, WRAP_CLAMP, WRAP_MIRROR = 0, 1, 2
 WRAPS = {"repeat": WRAP_REPEAT, "clamp": WRAP_CLAMP, "mirror": WRAP_MIRROR}
 
 # -- per-object tables (Materials.obj_int int64, Materials.obj_f float64) -----------------------
-O_CULL, O_TEX, O_HAS_UV, O_SHADING, O_MIRRORED, O_PATTERN = 0, 1, 2, 3, 4, 5
-OBJ_INT_COLUMNS = 6          # O_TEX = texture index or -1; O_PATTERN = 1 for a barycentric pattern
+O_CULL, O_TEX, O_HAS_UV, O_SHADING, O_MIRRORED, O_PATTERN, O_BLEND = 0, 1, 2, 3, 4, 5, 6
+OBJ_INT_COLUMNS = 7          # O_TEX = texture index or -1; O_PATTERN = 1 for a barycentric pattern
 O_DIFFUSE, O_SPECULAR, O_SHININESS, O_OPACITY, O_CUTOFF = 0, 3, 6, 7, 8
 OBJ_FLOAT_COLUMNS = 9        # O_DIFFUSE and O_SPECULAR are RGB triples
 

@@ -1,7 +1,8 @@
 """The chapter 15 pipeline (listing 15.1) for a loaded scene: model -> world -> camera -> clip
 (15.3, 15.8.1; packed by :mod:`impl.render.frame`), per-object culling, clipping and
 rasterisation (15.9-15.10), vertex / centroid lighting of what was drawn, deferred shading of
-the opaque samples, then the transparent objects forward-shaded and blended in fixture order,
+the opaque samples, then the layered objects (transparent, or with a blend mode: add, subtract,
+multiply; ``impl.scene.model.Material``) forward-shaded and blended in fixture order,
 NxN supersampling resolved with a box filter, and the G-buffer at pixel centres (the channels of
 :data:`impl.scene.results.GBUFFER_CHANNELS`).
 """

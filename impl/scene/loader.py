@@ -131,7 +131,8 @@ def fixture_hash(data: bytes, ctx: Context) -> str:
 def check_pbr(ck: Checker, scene: Scene) -> None:
     """A [pbr] scene must be something Mitsuba's stock integrators render as the book's Lambert
     model: no clamping, specular, fog, linear or missing distance attenuation, transparency,
-    alpha test, pattern, and no shadows (one convex object, since Mitsuba always traces shadows);
+    blend modes other than alpha (Mitsuba has no add / subtract / multiply frame buffer), alpha
+    test, pattern, and no shadows (one convex object, since Mitsuba always traces shadows);
     then lit per point and nothing culled in view (:mod:`impl.scene.pbr_rules`)."""
     why = "Mitsuba's stock integrators cannot represent it"
     if scene.lighting.clamp:
@@ -154,6 +155,7 @@ def check_pbr(ck: Checker, scene: Scene) -> None:
     m = obj.material
     checks = [("specular", np.any(m.specular != 0), m.specular.tolist(), "m_spec = [0, 0, 0] (Lambert only)"),
               ("opacity", m.opacity < 1, m.opacity, "opacity = 1"),
+              ("blend", m.blend != "alpha", m.blend, 'blend = "alpha"'),
               ("alpha_cutoff", m.alpha_cutoff > 0, m.alpha_cutoff, "alpha_cutoff = 0"),
               ("pattern", m.pattern is not None, "a pattern table", "no pattern")]
     for name, bad, got, want in checks:

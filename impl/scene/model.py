@@ -31,6 +31,12 @@ SpecularModel = Literal["blinn", "phong"]
 ClipStyle = Literal["opengl", "directx"]
 TextureFilter = Literal["nearest", "bilinear"]
 TextureWrap = Literal["repeat", "clamp", "mirror"]
+BlendMode = Literal["alpha", "add", "subtract", "multiply"]
+#: the frame-buffer write of a layered object (15.10 step 3; see :class:`Material`)
+BLEND_MODES = ("alpha", "add", "subtract", "multiply")
+#: dataclass field metadata: the field is fed to the golden content hash only when it differs
+#: from its default (a field added after goldens existed, whose default is the old behaviour)
+HASHED_UNLESS_DEFAULT = {"hashed_unless_default": True}
 
 
 @dataclass(frozen=True)
@@ -101,7 +107,14 @@ class BarycentricPattern:
 class Material:
     """Material of the standard lighting model (15.4): m_diff (= m_amb, 15.8.2),
     m_spec, m_gls, opacity (alpha blending) and alpha_cutoff (alpha test, 15.10); at most one
-    of texture and pattern."""
+    of texture and pattern.
+
+    ``blend`` is how a layered object's colour src (lit, fogged, clamped) is written over the
+    colour dst already in the frame buffer (15.10 step 3, "blend with the old colour by alpha
+    (hardware may also add, subtract or multiply)"): ``alpha``: src a + dst (1 - a);
+    ``add``: dst + src; ``subtract``: dst - src; ``multiply``: src dst (component-wise); the
+    result clamped to [0, 1] when ``[lighting] clamp`` is on (a saturating frame buffer). The
+    non-alpha modes ignore alpha (opacity must be 1; texture alpha serves the alpha test only)."""
     diffuse: np.ndarray               # (3,) m_diff; multiplied by the texture or pattern colour
     specular: np.ndarray              # (3,) m_spec
     shininess: float                  # m_gls
@@ -109,6 +122,13 @@ class Material:
     opacity: float = 1.0              # < 1: blended "alpha*src + (1-alpha)*dst", no depth write
     alpha_cutoff: float = 0.0         # fragments with alpha < cutoff are discarded (alpha test)
     pattern: BarycentricPattern | None = None
+    blend: BlendMode = field(default="alpha", metadata=HASHED_UNLESS_DEFAULT)
+
+    @property
+    def layered(self) -> bool:
+        """Drawn as a blended layer after the opaque surfaces (no depth write, not in the
+        G-buffer): opacity < 1, or a blend mode other than alpha."""
+        return self.opacity < 1.0 or self.blend != "alpha"
 
 
 @dataclass(frozen=True)

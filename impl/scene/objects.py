@@ -19,7 +19,7 @@ from impl.mesh.weld import weld
 from .files import resolve_inside
 from .limits import MAX_ARRAY_COPIES, MESH_FACES, MESH_VERTICES, OBJECT_TRIANGLES, SCENE_TRIANGLES, TEXTURE_PIXELS
 from .lod import apply_lod, parse_lod
-from .model import BarycentricPattern, Material, Object, Texture
+from .model import BLEND_MODES, BarycentricPattern, Material, Object, Texture
 from .errors import SceneError
 from .schema import Checker
 from .sections import parse_orientation
@@ -33,7 +33,7 @@ OBJECT_KEYS = {"name", "group", "mesh", "params", "file", "vertices", "indices",
                "vertex_normals", "normals", "weld", "position", "orientation", "quaternion",
                "scale", "shading", "cull", "array", "material", "uv_projection", "lod"}
 MATERIAL_KEYS = {"diffuse", "specular", "shininess", "texture", "texture_filter", "texture_wrap",
-                 "opacity", "alpha_cutoff", "pattern"}
+                 "opacity", "alpha_cutoff", "pattern", "blend"}
 PATTERN_KEYS = {"type", "triangle"}
 # keys that only apply to some mesh kinds
 KIND_KEYS = {"params": GENERATOR_NAMES, "file": ("file",), "vertices": INLINE_KINDS,
@@ -248,7 +248,8 @@ def generate(ck: Checker, key: str, kind: str, params):
 
 
 def parse_material(ctx: Context, key: str, value) -> Material:
-    """[objects.material]: m_diff, m_spec, m_gls (15.4), texture (15.6), opacity, alpha test."""
+    """[objects.material]: m_diff, m_spec, m_gls (15.4), texture (15.6), opacity, alpha test,
+    blend mode (15.10)."""
     ck = ctx.ck
     t = ck.table(key, value, MATERIAL_KEYS)
     diffuse = ck.color(f"{key}.diffuse", t.get("diffuse", [1.0, 1.0, 1.0]))
@@ -258,6 +259,11 @@ def parse_material(ctx: Context, key: str, value) -> Material:
     opacity = ck.number(f"{key}.opacity", t.get("opacity", 1.0), lo=0, hi=1, lo_open=True,
                         fix="Use an opacity in (0, 1]; remove the object to make it invisible.")
     alpha_cutoff = ck.number(f"{key}.alpha_cutoff", t.get("alpha_cutoff", 0.0), lo=0, hi=1)
+    blend = ck.choice(f"{key}.blend", t.get("blend", "alpha"), BLEND_MODES)
+    if blend != "alpha" and opacity < 1.0:
+        ck.fail(f"{key}.opacity", f'opacity = 1 with blend = "{blend}"', opacity,
+                f'Remove opacity or use blend = "alpha": only alpha blending weights by opacity '
+                f'({blend} writes the full colour); scale diffuse to weaken the layer.')
     texture = None
     if "texture" in t:
         filt = ck.choice(f"{key}.texture_filter", t.get("texture_filter", "bilinear"), ("bilinear", "nearest"))
@@ -275,7 +281,7 @@ def parse_material(ctx: Context, key: str, value) -> Material:
             ck.fail(f"{key}.pattern", "a texture or a pattern, not both", t["pattern"],
                     "Remove texture or pattern: both would multiply m_diff.")
         pattern = parse_pattern(ck, f"{key}.pattern", t["pattern"])
-    return Material(diffuse, specular, shininess, texture, opacity, alpha_cutoff, pattern)
+    return Material(diffuse, specular, shininess, texture, opacity, alpha_cutoff, pattern, blend)
 
 
 def parse_pattern(ck: Checker, key: str, value) -> BarycentricPattern:

@@ -45,7 +45,7 @@ def compute_pvs(scene, viewpoints: dict, render_ids, resolution: int = 64) -> di
     seen from the room's sample ``viewpoints[room]`` (lists of points) in the ID renders of
     ``render_ids`` (see :func:`sample_ids`), and the transparent objects."""
     groups = [obj.group for obj in scene.objects]
-    transparent = {k for k, obj in enumerate(scene.objects) if obj.material.opacity < 1.0}
+    transparent = {k for k, obj in enumerate(scene.objects) if obj.material.layered}
     pvs = {}
     for room, points in viewpoints.items():
         if room not in groups:

@@ -2,9 +2,10 @@
 :mod:`reference.book_shading` on Mitsuba's hits, per sample of the fixture's NxN grid
 (samples at pixel + ((k + 0.5)/N, (l + 0.5)/N)), then box-averaged (15.10).
 
-Transparent objects (opacity < 1) are composited in fixture order over the opaque surface
-behind them, ``c = α·src + (1 - α)·dst`` (the blending row of the impl/__init__.py
-conventions); background samples get the background colour, unfogged.
+Layered objects (opacity < 1, or a material ``blend`` other than alpha) are composited in
+fixture order, then triangle order, over the opaque surface behind them (the blending row of
+the impl/__init__.py conventions, 15.10): see :func:`write_layer`; background samples get the
+background colour, unfogged.
 """
 from __future__ import annotations
 
@@ -30,6 +31,23 @@ def shade_hits(scene, built, hits):
     return color, alpha
 
 
+def write_layer(mode: str, src: np.ndarray, alpha: np.ndarray, dst: np.ndarray, clamp: bool) -> np.ndarray:
+    """One layer's colour ``src`` (N, 3) written over ``dst`` (N, 3): ``alpha`` α·src + (1 - α)·dst,
+    ``add`` dst + src, ``subtract`` dst - src, ``multiply`` src·dst per component; clamped to
+    [0, 1] when ``clamp`` ([lighting] clamp: a saturating frame buffer)."""
+    if mode == "alpha":
+        out = alpha[:, None] * src + (1.0 - alpha[:, None]) * dst
+    elif mode == "add":
+        out = dst + src
+    elif mode == "subtract":
+        out = dst - src
+    elif mode == "multiply":
+        out = src * dst
+    else:
+        raise ValueError(f"blend: expected alpha, add, subtract or multiply, got {mode!r}")
+    return np.clip(out, 0.0, 1.0) if clamp else out
+
+
 def render_book(scene, built, be=None) -> np.ndarray:
     w, h, n = built.width, built.height, scene.image.ssaa
     film = film_positions(w, h, n, built.camera.pixel_aspect).reshape(-1, 2)
@@ -44,11 +62,12 @@ def render_book(scene, built, be=None) -> np.ndarray:
         src = np.concatenate([c for c, _ in shaded])
         a = np.concatenate([al for _, al in shaded])
         order = np.lexsort((prims, objs, rays))                 # per ray: fixture order, then triangle
-        rays, src, a = rays[order], src[order], a[order]
+        rays, src, a, objs = rays[order], src[order], a[order], objs[order]
+        modes = np.array([o.material.blend for o in scene.objects])[objs]
         first = np.r_[0, np.flatnonzero(np.diff(rays)) + 1]
         rank = np.arange(len(rays)) - np.repeat(first, np.diff(np.r_[first, len(rays)]))
-        for r in range(rank.max() + 1):
-            m = rank == r
-            dst = color[rays[m]]
-            color[rays[m]] = a[m, None] * src[m] + (1.0 - a[m, None]) * dst
+        for r in range(rank.max() + 1):                         # the r-th layer of every ray
+            for mode in np.unique(modes[rank == r]):
+                m = (rank == r) & (modes == mode)
+                color[rays[m]] = write_layer(str(mode), src[m], a[m], color[rays[m]], scene.lighting.clamp)
     return color.reshape(h, w, n * n, 3).mean(axis=2).astype(np.float32)

@@ -43,6 +43,9 @@ def unsupported(scene) -> list[str]:
             why.append(f"objects[{k}] ({obj.name}): specular != 0 (no Phong/Blinn BSDF in Mitsuba 3.9.1)")
         if mat.opacity < 1.0 or mat.alpha_cutoff > 0.0:
             why.append(f"objects[{k}] ({obj.name}): opacity < 1 or alpha test (masks cast full shadows)")
+        if mat.blend != "alpha":
+            why.append(f"objects[{k}] ({obj.name}): blend = {mat.blend!r} (Mitsuba's integrators "
+                       f"have no add / subtract / multiply frame-buffer write)")
     for k, light in enumerate(scene.lights):
         if light.type != "directional" and light.attenuation.model != "inverse_square":
             why.append(f"lights[{k}]: {light.attenuation.model!r} attenuation (Mitsuba point/spot "
