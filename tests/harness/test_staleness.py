@@ -52,3 +52,30 @@ def test_content_hash_ignores_cpu_ulps_but_sees_real_changes(scenes_dir):
 
     assert scene_content_sha256(with_positions(scene, ulps)) == base
     assert scene_content_sha256(with_positions(scene, real_change)) != base
+
+
+def test_a_field_hashed_unless_default_keeps_old_goldens_fresh(scenes_dir):
+    """A field added with HASHED_UNLESS_DEFAULT (material.blend) is left out of the content
+    hash at its default, so a dataclass that gained it hashes as before; a value other than the
+    default changes the hash (a golden rendered with blend = "add" is stale after "multiply")."""
+    import dataclasses
+
+    from impl.scene.model import HASHED_UNLESS_DEFAULT
+
+    @dataclasses.dataclass
+    class Before:
+        opacity: float
+
+    @dataclasses.dataclass
+    class After:
+        opacity: float
+        blend: str = dataclasses.field(default="alpha", metadata=HASHED_UNLESS_DEFAULT)
+
+    assert scene_content_sha256(After(0.5)) == scene_content_sha256(Before(0.5))
+    assert scene_content_sha256(After(0.5, "add")) != scene_content_sha256(Before(0.5))
+    scene = load_scene(scenes_dir / "ch15_blend_modes.toml")
+    k = next(i for i, o in enumerate(scene.objects) if o.material.blend == "add")
+    obj = scene.objects[k]
+    other = dataclasses.replace(obj, material=dataclasses.replace(obj.material, blend="multiply"))
+    changed = dataclasses.replace(scene, objects=scene.objects[:k] + (other,) + scene.objects[k + 1:])
+    assert scene_content_sha256(changed) != scene_content_sha256(scene)

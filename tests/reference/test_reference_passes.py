@@ -181,6 +181,31 @@ def test_two_transparent_layers_blend_in_fixture_order():
     np.testing.assert_allclose(book2[3, 4], [0.5, 0.25, 0.0], atol=1e-6)
 
 
+def test_blend_modes_compose_per_layer_in_fixture_order():
+    """reference's own compositing (15.10): add, subtract, multiply over a wall of D, clamped to
+    [0, 1]; add then subtract differs from subtract then add where the sum saturates."""
+    import dataclasses
+
+    def mat(colour, blend):
+        return dataclasses.replace(rs.material(colour), blend=blend)
+    lay = dict(cam=rs.camera((0, 0, -3)), width=8, height=6, **WHITE_AMBIENT)
+    d, s = np.array([0.2, 0.5, 0.8]), np.array([0.3, 0.7, 0.1])
+    wall = rs.obj("wall", rs.quad_xy(10, z=1.0), mat=rs.material(d))
+    expected = {"add": np.minimum(d + s, 1), "subtract": np.maximum(d - s, 0), "multiply": d * s}
+    for blend, want in expected.items():
+        sc = rs.scene(f"blend_{blend}", [wall, rs.obj("layer", rs.quad_xy(10, z=0.0), mat=mat(s, blend))], **lay)
+        g, book = passes(sc)
+        np.testing.assert_allclose(book[3, 4], want, atol=1e-6, err_msg=blend)
+        assert (g["object_id"] == 1).all()                     # layers are not in the G-buffer
+    a, b = np.array([0.9, 0.9, 0.9]), np.array([0.4, 0.6, 0.2])
+    add = rs.obj("add", rs.quad_xy(10, z=0.0), mat=mat(a, "add"))
+    sub = rs.obj("sub", rs.quad_xy(10, z=0.5), mat=mat(b, "subtract"))
+    _, add_first = passes(rs.scene("add_sub", [wall, add, sub], **lay))
+    _, sub_first = passes(rs.scene("sub_add", [wall, sub, add], **lay))
+    np.testing.assert_allclose(add_first[3, 4], np.maximum(np.minimum(d + a, 1) - b, 0), atol=1e-6)
+    np.testing.assert_allclose(sub_first[3, 4], np.minimum(np.maximum(d - b, 0) + a, 1), atol=1e-6)
+
+
 def test_alpha_test_discards_fragments_below_the_cutoff():
     texels = np.ones((2, 2, 4), np.float32)
     texels[:, 0, 3] = 0.1           # left half nearly transparent
