@@ -18,6 +18,7 @@ import functools
 import hashlib
 from pathlib import Path
 
+import numpy as np
 from numba.core import caching
 
 PACKAGE_DIR = Path(__file__).resolve().parent
@@ -84,3 +85,14 @@ def install() -> None:
     classes = _numba_class("CacheImpl")._locator_classes
     missing = [cls for cls in LOCATORS if cls not in classes]
     classes[:0] = missing
+
+
+def kernel_input(array, dtype=np.float64) -> np.ndarray:
+    """``array`` as a compiled kernel's read-only input: C-contiguous, of ``dtype``, and flagged
+    read-only (a view, no copy, when it already is contiguous of that dtype). One form at every
+    kernel boundary gives each kernel one type specialisation (numba compiles a kernel again for
+    each new combination of dtypes, layouts and read-only flags of its arguments), so a cold run
+    compiles it once whether the array came from the scene loader (read-only) or was computed."""
+    view = np.ascontiguousarray(array, dtype=dtype).view()
+    view.flags.writeable = False
+    return view

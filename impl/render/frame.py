@@ -21,10 +21,11 @@ from impl.render.layout import (BLEND_MODES, CULL_MODES, O_BLEND, O_CULL, O_CUTO
                                 O_HAS_UV, O_MIRRORED, O_OPACITY, O_PATTERN, O_SHADING, O_SHININESS,
                                 O_SPECULAR, O_TEX,
                                 OBJ_FLOAT_COLUMNS, OBJ_INT_COLUMNS, SHADING_MODES, DrawnMarks,
-                                Geometry, Materials)
+                                Geometry, Materials, read_only)
 from impl.render.pattern import BARYCENTRIC_COLOURS, barycentric_affine
 from impl.render.texture import pack_textures
 from impl.render.placement import Placements, place_objects, transform_objects
+from impl.render.threads import executor, worth_threads
 
 __all__ = ["Frame", "pack_frame_geometry", "scene_placements"]
 
@@ -61,14 +62,15 @@ class Frame:
 
     @property
     def geometry(self) -> Geometry:
-        """The triangle arrays as the kernels take them."""
-        return Geometry(self.clip, self.positions, self.normals, self.uvs, self.tris, self.tri_obj)
+        """The triangle arrays as the kernels take them (read-only, see
+        :func:`impl._kernel_cache.kernel_input`)."""
+        return read_only(Geometry(self.clip, self.positions, self.normals, self.uvs, self.tris, self.tri_obj))
 
     @property
     def materials(self) -> Materials:
-        """The material tables, textures and patterns as the kernels take them."""
-        return Materials(self.obj_int, self.obj_f, self.texels, self.tex_info, self.patterns,
-                         BARYCENTRIC_COLOURS)
+        """The material tables, textures and patterns as the kernels take them (read-only)."""
+        return read_only(Materials(self.obj_int, self.obj_f, self.texels, self.tex_info, self.patterns,
+                                   BARYCENTRIC_COLOURS))
 
     @property
     def marks(self) -> DrawnMarks:
@@ -128,8 +130,9 @@ def _concat(arrays, width, dtype=np.float64) -> np.ndarray:
     return np.ascontiguousarray(arrays[0] if len(arrays) == 1 else np.concatenate(arrays), dtype=dtype)
 
 
-def pack_frame_geometry(scene, order, view_clip) -> Frame:
-    """Transform and pack the objects ``order`` (fixture indices) of ``scene``."""
+def pack_frame_geometry(scene, order, view_clip, threads=1) -> Frame:
+    """Transform and pack the objects ``order`` (fixture indices) of ``scene``; big frames
+    transformed on ``threads`` threads (the same values, see :mod:`impl.render.threads`)."""
     order = np.asarray(order, np.int64)
     objs = [scene.objects[k] for k in order]
     n_obj = len(objs)
@@ -150,7 +153,8 @@ def pack_frame_geometry(scene, order, view_clip) -> Frame:
     positions = _concat([o.positions for o in objs], 3)
     normals = _concat([np.zeros((len(o.positions), 3)) if o.normals is None else o.normals for o in objs], 3)
     uvs = _concat([np.zeros((len(o.positions), 2)) if o.uvs is None else o.uvs for o in objs], 2)
-    world, normals, clip = transform_objects(positions, normals, n_vert, place, view_clip)
+    pool = executor(threads) if worth_threads(threads, points=len(positions)) else None
+    world, normals, clip = transform_objects(positions, normals, n_vert, place, view_clip, pool, threads)
     if detach.any():
         world, normals, uvs, clip, tris, n_vert = _detach(detach, world, normals, uvs, clip, tris, tri_obj,
                                                           tri_offset, n_tri, v_start, n_vert)

@@ -15,6 +15,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from impl._kernel_cache import kernel_input
+
 # -- integer codes ------------------------------------------------------------------------------
 #: backface culling (15.9.1): "back" keeps front faces, "front" keeps back faces
 CULL_NONE, CULL_BACK, CULL_FRONT = 0, 1, 2
@@ -153,3 +155,11 @@ class GBufferTargets(NamedTuple):
     albedo: np.ndarray
     obj_ids: np.ndarray     # (O,) int32 1-based fixture index of each packed object
     tri_offset: np.ndarray  # (O,) int32 first triangle of each object (triangle id = t - offset)
+
+
+def read_only(inputs):
+    """The named tuple of input arrays ``inputs`` (a :class:`Geometry` or :class:`Materials`) with
+    every array a read-only C-contiguous view of the same dtype: the one form the kernels are
+    compiled for, whether an array came from the scene loader (read-only) or was computed
+    (see :func:`impl._kernel_cache.kernel_input`)."""
+    return type(inputs)(*(kernel_input(a, np.asarray(a).dtype) for a in inputs))

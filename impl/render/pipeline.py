@@ -19,7 +19,8 @@ from impl.render.fragment import shade_fragments, shade_samples_threaded
 from impl.render.frame import pack_frame_geometry
 from impl.render.layout import (FLAT, GOURAUD, O_SHADING, O_SHININESS, Fragments, GBufferTargets, Lit,
                                 SampleBuffers, ShadeTarget, Viewport)
-from impl.render.raster import rasterize, rasterize_threaded
+from impl.render.raster import rasterize
+from impl.render.raster_bands import rasterize_threaded
 from impl.render.shading import pack_frame, pack_lights, shade_points
 from impl.render.threads import executor, resolve_threads, worth_threads
 from impl.scene.limits import MAX_SAMPLES, MAX_SSAA
@@ -166,7 +167,7 @@ def _render(scene, ssaa, objects, gbuffer, threads) -> RenderResult:
     eye, basis, view_clip = world_to_clip(scene.camera, width, height)
     directx = scene.camera.clip_style == "directx"
     with np.errstate(all="ignore"):  # non-finite vertices are dropped by the rasteriser
-        frame = pack_frame_geometry(scene, order, view_clip)
+        frame = pack_frame_geometry(scene, order, view_clip, threads)
     t1 = time.perf_counter()
 
     wn, hn = width * n_ss, height * n_ss

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from impl._kernel_cache import kernel_input
 from impl.math.euler import object_to_inertial_matrix
 from impl.math.quaternion import to_matrix
 
@@ -82,10 +83,10 @@ def place_objects(objects) -> Placements:
                       np.ascontiguousarray(rot * factor[:, :, None]), ~similarity, mirrored)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", nogil=True)
 def transform_vertices(positions, normals, vert_start, linear, translation, normal_matrix, renormalise,
-                       view_clip, out_world, out_normals, out_clip):
-    """One pass over the vertices of many objects (object o owns the vertices
+                       view_clip, out_world, out_normals, out_clip, v_lo, v_hi):
+    """One pass over the vertices v_lo <= v < v_hi of many objects (object o owns the vertices
     ``vert_start[o]:vert_start[o + 1]``): ``world = p @ linear[o] + translation[o]``,
     ``clip = [world 1] @ view_clip``, ``n_world = n @ normal_matrix[o]`` (renormalised where
     asked; zero normals stay zero)."""
@@ -93,13 +94,15 @@ def transform_vertices(positions, normals, vert_start, linear, translation, norm
     nm = np.empty((3, 3))
     t = np.empty(3)
     for o in range(vert_start.shape[0] - 1):
+        if vert_start[o + 1] <= v_lo or vert_start[o] >= v_hi:
+            continue
         for i in range(3):
             t[i] = translation[o, i]
             for j in range(3):
                 m[i, j] = linear[o, i, j]
                 nm[i, j] = normal_matrix[o, i, j]
         again = renormalise[o] != 0
-        for v in range(vert_start[o], vert_start[o + 1]):
+        for v in range(max(vert_start[o], v_lo), min(vert_start[o + 1], v_hi)):
             x, y, z = positions[v, 0], positions[v, 1], positions[v, 2]
             for c in range(3):
                 out_world[v, c] = x * m[0, c] + y * m[1, c] + z * m[2, c] + t[c]
@@ -119,20 +122,26 @@ def transform_vertices(positions, normals, vert_start, linear, translation, norm
             out_normals[v, 0], out_normals[v, 1], out_normals[v, 2] = nx, ny, nz
 
 
-def transform_objects(positions, normals, counts, placements: Placements, view_clip=None):
+def transform_objects(positions, normals, counts, placements: Placements, view_clip=None, pool=None, threads=1):
     """(world (V,3), world normals (V,3), clip (V,4)) of the concatenated model-space vertices of
     several objects (``counts[o]`` consecutive vertices per object of ``placements``); clip
-    coordinates of ``view_clip`` (the identity when None)."""
-    positions = np.ascontiguousarray(positions, dtype=np.float64)
-    world = np.empty_like(positions)
-    out_normals = np.empty_like(positions)
+    coordinates of ``view_clip`` (the identity when None). With a ``pool`` the vertices are
+    split into ``threads`` runs transformed by its threads (the same values)."""
+    positions = kernel_input(positions, np.float64)
+    world = np.empty(positions.shape)
+    out_normals = np.empty(positions.shape)
     clip = np.empty((len(positions), 4))
-    transform_vertices(positions, np.ascontiguousarray(normals, dtype=np.float64),
-                       np.concatenate([[0], np.cumsum(counts)]).astype(np.int64), placements.linear,
-                       placements.translation, placements.normal_matrix,
-                       placements.renormalise.astype(np.uint8),
-                       np.eye(4) if view_clip is None else np.ascontiguousarray(view_clip, dtype=np.float64),
-                       world, out_normals, clip)
+    args = (positions, kernel_input(normals, np.float64),
+            kernel_input(np.concatenate([[0], np.cumsum(counts)]), np.int64), kernel_input(placements.linear),
+            kernel_input(placements.translation), kernel_input(placements.normal_matrix),
+            kernel_input(placements.renormalise, np.uint8),
+            kernel_input(np.eye(4) if view_clip is None else view_clip, np.float64), world, out_normals, clip)
+    n = len(positions)
+    if pool is None or threads < 2:
+        transform_vertices(*args, 0, n)
+    else:
+        list(pool.map(lambda p: transform_vertices(*args, p * n // threads, (p + 1) * n // threads),
+                      range(threads)))
     return world, out_normals, clip
 
 

@@ -33,7 +33,7 @@ from impl.render.layout import (CULL_BACK, CULL_FRONT, MAX_CLIPPED_VERTICES, O_C
                                 Geometry, Materials, SampleBuffers, Viewport)
 from impl.render.texture import sample_rgba
 
-__all__ = ["ROW_BAND", "edge_function", "fragment_alpha", "is_top_left", "rasterize", "rasterize_threaded"]
+__all__ = ["ROW_BAND", "edge_function", "fragment_alpha", "is_top_left", "rasterize"]
 
 #: sample rows per band when the rows are shared out between threads: thread g of T draws the
 #: bands b with b % T == g (interleaved, so a centred object keeps every thread busy)
@@ -409,24 +409,3 @@ def rasterize(geometry, materials, tri_list, viewport, buf, emit, frags, marks):
     setup_vertices(geometry.clip, viewport.directx, wn, hn, screen, 0, geometry.clip.shape[0])
     rpass = RasterPass(viewport, sample_window(viewport, hn, wn), _ALL_ROWS, emit, buf, frags)
     return rasterize_rows(geometry, materials, tri_list, rpass, marks, screen, new_polygon(), np.empty(4))
-
-
-
-def rasterize_threaded(geometry, materials, tri_list, viewport, buf, marks, pool, threads):
-    """:func:`rasterize` of an opaque pass by ``threads`` threads of ``pool`` (running the
-    GIL-free kernels), bit-identical to it: the vertex setup split over the vertices, then
-    thread g draws every triangle, in order, into the interleaved row bands it owns (band b
-    belongs to thread b % threads), so each sample sees the same triangles in the same order as
-    in the single-threaded pass. Returns (triangles drawn, 0)."""
-    hn, wn = buf.depth.shape
-    nv = geometry.clip.shape[0]
-    screen = new_screen_vertices(nv)
-    parts = [(g * nv // threads, (g + 1) * nv // threads) for g in range(threads)]
-    list(pool.map(lambda p: setup_vertices(geometry.clip, viewport.directx, wn, hn, screen, p[0], p[1]),
-                  parts))
-    window = sample_window(viewport, hn, wn)
-    no_frags = Fragments(np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0), np.zeros(0))
-    passes = [RasterPass(viewport, window, (threads, g), False, buf, no_frags) for g in range(threads)]
-    drawn = pool.map(lambda rp: rasterize_rows(geometry, materials, tri_list, rp, marks, screen, new_polygon(),
-                                               np.empty(4))[0], passes)
-    return int(sum(drawn)), 0

@@ -32,7 +32,7 @@ from impl.render.camera import camera_basis, view_matrix, zoom_xy  # noqa: E402
 from impl.render.clip import clip_matrix  # noqa: E402
 from impl.render.layout import (OBJ_FLOAT_COLUMNS, OBJ_INT_COLUMNS, O_CULL, O_OPACITY, O_SHADING,  # noqa: E402
                                 O_TEX, CULL_BACK, GOURAUD, DrawnMarks, Fragments, Geometry, Materials,
-                                SampleBuffers, Viewport)
+                                SampleBuffers, Viewport, read_only)
 from impl.render.pattern import BARYCENTRIC_COLOURS  # noqa: E402
 from impl.render.raster import rasterize  # noqa: E402
 from impl.render.texture import pack_textures  # noqa: E402
@@ -78,9 +78,9 @@ def bare_pass(obj, scene):
     buf = SampleBuffers(np.full((size, size), np.inf), np.full((size, size), -1, np.int32),
                         np.zeros((size, size)), np.zeros((size, size)))
     nf, nv = len(obj.indices), len(clip)
-    geometry = Geometry(clip, np.zeros((nv, 3)), np.zeros((nv, 3)), np.zeros((nv, 2)), obj.indices,
-                        np.zeros(nf, np.int32))
-    materials = Materials(obj_int, obj_f, texels, info, np.zeros((1, 4, 3)), BARYCENTRIC_COLOURS)
+    geometry = read_only(Geometry(clip, np.zeros((nv, 3)), np.zeros((nv, 3)), np.zeros((nv, 2)), obj.indices,
+                                  np.zeros(nf, np.int32)))
+    materials = read_only(Materials(obj_int, obj_f, texels, info, np.zeros((1, 4, 3)), BARYCENTRIC_COLOURS))
     rasterize(geometry, materials, np.arange(nf, dtype=np.int64), Viewport(False, 1, np.array([0, 0, size, size])),
               buf, False, Fragments(np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0), np.zeros(0)),
               DrawnMarks(np.zeros(nf, np.uint8), np.zeros(nv, np.uint8)))

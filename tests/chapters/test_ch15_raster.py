@@ -13,7 +13,7 @@ import textwrap
 import numpy as np
 
 from impl.render.layout import (OBJ_FLOAT_COLUMNS, OBJ_INT_COLUMNS, O_CULL, O_OPACITY, O_TEX, DrawnMarks,
-                                Fragments, Geometry, Materials, SampleBuffers, Viewport)
+                                Fragments, Geometry, Materials, SampleBuffers, Viewport, read_only)
 from impl.render.pattern import BARYCENTRIC_COLOURS
 from impl.render.raster import rasterize
 from impl.render.texture import pack_textures
@@ -29,9 +29,9 @@ def one_object(clip, tris, cull):
     obj_f[0, O_OPACITY] = 1.0
     texels, info = pack_textures([])
     nv = len(clip)
-    geometry = Geometry(clip, np.zeros((nv, 3)), np.zeros((nv, 3)), np.zeros((nv, 2)), tris,
-                        np.zeros(len(tris), np.int32))
-    return geometry, Materials(obj_int, obj_f, texels, info, np.zeros((1, 4, 3)), BARYCENTRIC_COLOURS)
+    geometry = read_only(Geometry(clip, np.zeros((nv, 3)), np.zeros((nv, 3)), np.zeros((nv, 2)), tris,
+                                  np.zeros(len(tris), np.int32)))
+    return geometry, read_only(Materials(obj_int, obj_f, texels, info, np.zeros((1, 4, 3)), BARYCENTRIC_COLOURS))
 
 
 NO_FRAGMENTS = Fragments(np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0), np.zeros(0))
