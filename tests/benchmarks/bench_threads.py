@@ -1,0 +1,164 @@
+"""Both cores (issue 14 §3) benchmark, not collected by pytest; ratios only:
+
+    python tests/benchmarks/bench_threads.py [--threads 2] [--rounds 3] [--frames 5]
+
+For the lit sphere frames of bench_render.py (~100k triangles at 512^2, ~1M at 1024^2, colour
+only and with the G-buffer) and three 256x192 fixtures, this process renders with ``threads=1``
+and ``threads=N`` alternately and reports two speed-ups, 1 thread / N threads:
+
+* **wall**: the median frame wall time of each (what a user waits for; on a shared machine it
+  is only meaningful when the other cores are idle: the load average is printed with it);
+* **CPU critical path**: the same frames with the N-thread code path run on a recording pool
+  that executes each ``pool.map`` task one after another in the calling thread and times it in
+  thread CPU time. The critical path is the frame's CPU time minus, for every parallel step,
+  all but its longest task: the wall time the N-thread frame would take on N otherwise idle
+  cores, leaving out thread hand-off and memory-bandwidth contention. CPU time hardly moves
+  with the machine's load, so this figure is comparable between runs; "work" is the N-thread
+  frame's total CPU over the one-thread frame's (what splitting the work adds).
+
+Each figure is the median over rounds of the per-round median over frames. Writes
+tests/benchmarks/results/threads.md.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import statistics
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+import bench_render as b  # noqa: E402
+
+import impl.render.frame as frame_mod  # noqa: E402
+import impl.render.pipeline as pipeline  # noqa: E402
+from impl.render import render  # noqa: E402
+from impl.scene import load_scene  # noqa: E402
+from impl.visibility import render_scene  # noqa: E402
+
+SPHERES = [(224, 512), (708, 1024)]
+FIXTURES_256 = ["ch15_sphere_lit", "ch15_teapot_phong", "ch16_grid_city"]
+
+
+class RecordingPool:
+    """An executor whose ``map`` runs the tasks in order in the calling thread, recording the
+    thread CPU time of each; ``saved`` sums, per map, all but the longest task."""
+
+    def __init__(self):
+        self.saved = 0.0
+
+    def map(self, fn, items):
+        times, out = [], []
+        for item in items:
+            start = time.thread_time()
+            out.append(fn(item))
+            times.append(time.thread_time() - start)
+        if times:
+            self.saved += sum(times) - max(times)
+        return out
+
+
+def cases():
+    """(name, function(threads, k) rendering frame k) of every benchmarked frame."""
+    out = []
+    for rings, size in SPHERES:
+        mesh, obj = b.sphere_object(rings)
+        for g in (False, True):
+            out.append((f"sphere {len(mesh.indices):,} tris {size}^2" + (" +G" if g else ""),
+                        lambda th, k, obj=obj, size=size, g=g: render(b.scene_at(obj, size, 5.0 * k), gbuffer=g,
+                                                                      threads=th)))
+    for name in FIXTURES_256:
+        sc = load_scene(ROOT / "tests" / "scenes" / f"{name}.toml")
+        out.append((f"{name} {sc.image.width}x{sc.image.height}", lambda th, k, sc=sc: render_scene(sc, threads=th)))
+    return out
+
+
+def wall(fn, threads, frames):
+    times = []
+    for k in range(frames):
+        start = time.perf_counter()
+        fn(threads, k + 1)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def critical_path(fn, threads, frames):
+    """(median CPU time of the N-thread frames, median critical path), on a RecordingPool."""
+    pool = RecordingPool()
+    real = pipeline.executor, frame_mod.executor
+    pipeline.executor = frame_mod.executor = lambda n: pool
+    try:
+        cpu, path = [], []
+        for k in range(frames):
+            pool.saved = 0.0
+            start = time.thread_time()
+            fn(threads, k + 1)
+            cpu.append(time.thread_time() - start)
+            path.append(cpu[-1] - pool.saved)
+    finally:
+        pipeline.executor, frame_mod.executor = real
+    return statistics.median(cpu), statistics.median(path)
+
+
+def one_thread_cpu(fn, frames):
+    times = []
+    for k in range(frames):
+        start = time.thread_time()
+        fn(1, k + 1)
+        times.append(time.thread_time() - start)
+    return statistics.median(times)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--frames", type=int, default=5)
+    args = parser.parse_args(argv)
+    n = args.threads
+    load = [os.getloadavg()[0]]
+    rows = {}
+    todo = cases()
+    for name, fn in todo:            # warm-up: compile / load kernels, first-touch memory
+        fn(1, 0), fn(n, 0)
+        critical_path(fn, n, 1)
+    for _ in range(args.rounds):
+        for name, fn in todo:
+            frames = args.frames if "sphere" in name else 4 * args.frames
+            r = rows.setdefault(name, {"w1": [], "wn": [], "c1": [], "cn": [], "path": []})
+            r["w1"].append(wall(fn, 1, frames))
+            r["wn"].append(wall(fn, n, frames))
+            r["c1"].append(one_thread_cpu(fn, frames))
+            cpu, path = critical_path(fn, n, frames)
+            r["cn"].append(cpu)
+            r["path"].append(path)
+    load.append(os.getloadavg()[0])
+    med = statistics.median
+    lines = ["# Both cores (`tests/benchmarks/bench_threads.py`)", "",
+             f"Machine: {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, Python "
+             f"{platform.python_version()}; median over {args.rounds} rounds of the median over {args.frames} "
+             f"frames (x4 for the fixtures); 1-minute load average {load[0]:.1f} before, {load[1]:.1f} after.", "",
+             f"| frame | 1 thread (ms) | {n} threads (ms) | wall speed-up | CPU critical path speed-up | "
+             f"work {n} threads / 1 |", "|---|---:|---:|---:|---:|---:|"]
+    for name, r in rows.items():
+        lines.append(f"| {name} | {1e3 * med(r['w1']):.1f} | {1e3 * med(r['wn']):.1f} | "
+                     f"{med(a / c for a, c in zip(r['w1'], r['wn'])):.2f} | "
+                     f"{med(a / c for a, c in zip(r['c1'], r['path'])):.2f} | "
+                     f"{med(c / a for a, c in zip(r['c1'], r['cn'])):.2f} |")
+    lines.append("")
+    text = "\n".join(lines)
+    out = ROOT / "tests" / "benchmarks" / "results" / "threads.md"
+    tmp = out.with_suffix(".md.tmp")
+    tmp.write_text(text + "\n")
+    os.replace(tmp, out)
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
