@@ -20,7 +20,7 @@ from impl.render.frame import pack_frame_geometry
 from impl.render.layout import (FLAT, GOURAUD, O_SHADING, O_SHININESS, Fragments, GBufferTargets, Lit,
                                 SampleBuffers, ShadeTarget, Viewport)
 from impl.render.raster import rasterize
-from impl.render.raster_bands import rasterize_threaded
+from impl.render.row_bands import rasterize_threaded
 from impl.render.shading import pack_frame, pack_lights, shade_points
 from impl.render.threads import executor, resolve_threads, worth_threads
 from impl.scene.limits import MAX_SAMPLES, MAX_SSAA
