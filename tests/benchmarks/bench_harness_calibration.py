@@ -17,7 +17,7 @@ from collections import defaultdict
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "tests" / "harness"))
+sys.path.insert(0, str(ROOT / "tests"))        # a script: tests/builders.py
 
 from impl.render import render  # noqa: E402
 from impl.scene import list_fixtures, load_scene  # noqa: E402
@@ -25,7 +25,7 @@ from reference.goldens import read_golden  # noqa: E402
 from reference.harness import options  # noqa: E402
 from reference.harness.compare import compare_pass  # noqa: E402
 from reference.harness.plugin import pbr_sampling, stale_reason  # noqa: E402
-from test_negative_controls import CASES, CONTROLS  # noqa: E402
+from builders import CASES, CONTROLS  # noqa: E402
 
 
 def compare_all(scene, golden, impl, passes):

@@ -16,7 +16,7 @@ from hypothesis import given, settings, strategies as st
 from impl.render.clip import clip_matrix
 from impl.render.pipeline import render
 from impl.scene import load_scene
-from tests.chapters.test_ch15_raster import raster_direct
+from builders import raster_direct
 
 SCENE = Path(__file__).resolve().parents[1] / "scenes" / "ch15_clip_corridor.toml"
 

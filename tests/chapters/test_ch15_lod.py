@@ -12,7 +12,7 @@ from impl.mesh.weld import weld
 from impl.render import render
 from impl.scene import SceneError, load_scene
 from impl.scene.lod import choose_level, projected_size
-from test_ch15_pipeline import make_object, make_scene
+from builders import fixture_toml, make_object, make_scene
 
 
 @pytest.mark.parametrize("distance", [4.0, 9.0, 20.0])
@@ -38,23 +38,11 @@ def test_levels_switch_at_the_thresholds():
 
 def _fixture(tmp_path, lod, count=6, extra=""):
     path = tmp_path / "lod.toml"
-    path.write_text(f'''[scene]
-chapter = 15
-description = "lod"
-[image]
-width = 256
-height = 192
-[camera]
-position = [0, 0, -3]
-target = [0, 0, 1]
-fov_x = 60
-[[objects]]
-mesh = "icosphere"
-params = {{ radius = 1.0, subdivisions = 3 }}
-weld = 1e-9
-array = {{ count = [1, 1, {count}], spacing = [0, 0, 6] }}
-lod = {lod}
-{extra}''')
+    path.write_text(fixture_toml(
+        scene={"chapter": 15, "description": "lod"}, image={"width": 256, "height": 192},
+        camera={"position": [0, 0, -3], "target": [0, 0, 1], "fov_x": 60},
+        objects=[f'mesh = "icosphere"\nparams = {{ radius = 1.0, subdivisions = 3 }}\nweld = 1e-9\n'
+                 f'array = {{ count = [1, 1, {count}], spacing = [0, 0, 6] }}\nlod = {lod}\n{extra}']))
     return path
 
 

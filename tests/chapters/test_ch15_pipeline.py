@@ -1,8 +1,8 @@
 """Chapter 15 pipeline end to end on hand-built scenes: G-buffer contract (E), coverage,
 depth, determinism, mirroring, transparency, supersampling, the visibility hook.
 
-``make_scene`` / ``make_object`` build ``impl.scene.model`` dataclasses directly (other
-ch15 test modules import them), so these tests do not depend on the fixture loader.
+The scenes are built from ``impl.scene.model`` dataclasses directly (``tests/builders.py``),
+so these tests do not depend on the fixture loader.
 """
 from __future__ import annotations
 
@@ -13,50 +13,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from builders import make_material, make_object, make_scene, quad_object
 from impl.render import render
-from impl.scene.model import (Attenuation, Camera, Image, Light, Lighting, Material, Object,
-                              Scene)
-
-
-def make_material(diffuse=(1.0, 1.0, 1.0), specular=(0.0, 0.0, 0.0), shininess=1.0, **kw):
-    return Material(np.asarray(diffuse, float), np.asarray(specular, float), shininess, **kw)
-
-
-def make_object(positions, indices, *, normals=None, uvs=None, position=(0, 0, 0), scale=1.0,
-                orientation=None, quaternion=None, material=None, shading="phong", cull="back",
-                name="obj"):
-    return Object(name=name, positions=np.asarray(positions, float),
-                  indices=np.asarray(indices, np.int32),
-                  normals=None if normals is None else np.asarray(normals, float),
-                  uvs=None if uvs is None else np.asarray(uvs, float),
-                  position=np.asarray(position, float),
-                  orientation=None if orientation is None else np.asarray(orientation, float),
-                  quaternion=None if quaternion is None else np.asarray(quaternion, float),
-                  scale=np.broadcast_to(np.asarray(scale, float), (3,)).copy(),
-                  material=material or make_material(), shading=shading, cull=cull)
-
-
-def make_scene(objects, *, width=64, height=48, fov_x=90.0, position=(0, 0, 0), target=(0, 0, 1),
-               orientation=None, lights=(), ambient=(1.0, 1.0, 1.0), fog=None, ssaa=1,
-               near=0.1, far=100.0, background=(0.0, 0.0, 0.0), lighting=None, clip_style="opengl",
-               pixel_aspect=1.0, visibility=None):
-    cam = Camera(position=np.asarray(position, float),
-                 target=None if orientation is not None else np.asarray(target, float),
-                 up=None if orientation is not None else np.array([0.0, 1.0, 0.0]),
-                 orientation=None if orientation is None else np.asarray(orientation, float),
-                 fov_x=fov_x, near=near, far=far, pixel_aspect=pixel_aspect, clip_style=clip_style)
-    return Scene(name="test", chapter=15, description="", path=Path("test.toml"), sha256="",
-                 image=Image(width, height, np.asarray(background, float), ssaa), camera=cam,
-                 objects=tuple(objects), lights=tuple(lights), ambient=np.asarray(ambient, float),
-                 fog=fog, lighting=lighting or Lighting(), pbr=None, compare={},
-                 visibility=visibility or {})
-
-
-def quad_object(x0, y0, x1, y1, z, **kw):
-    """A camera-facing rectangle at depth z (clockwise seen from a camera looking along +z),
-    uv (0,0) at its top-left corner."""
-    return make_object([[x0, y1, z], [x1, y1, z], [x1, y0, z], [x0, y0, z]], [[0, 1, 2], [0, 2, 3]],
-                       uvs=[[0, 0], [1, 0], [1, 1], [0, 1]], **kw)
+from impl.scene.model import Attenuation, Light
 
 
 def pixel_centres(width, height):

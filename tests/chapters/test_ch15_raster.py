@@ -12,50 +12,11 @@ import textwrap
 
 import numpy as np
 
-from impl.render.layout import (OBJ_FLOAT_COLUMNS, OBJ_INT_COLUMNS, O_CULL, O_OPACITY, O_TEX, DrawnMarks,
-                                Fragments, Geometry, Materials, SampleBuffers, Viewport, read_only)
-from impl.render.pattern import BARYCENTRIC_COLOURS
+from builders import one_object, raster_direct, screen_to_clip, subprocess_env
+from impl.render.layout import DrawnMarks, Fragments, SampleBuffers, Viewport
 from impl.render.raster import rasterize
-from impl.render.texture import pack_textures
-
-
-def one_object(clip, tris, cull):
-    """(Geometry, Materials) of clip-space vertices drawn as one opaque untextured object."""
-    clip = np.ascontiguousarray(clip, dtype=np.float64)
-    tris = np.ascontiguousarray(tris, dtype=np.int32)
-    obj_int = np.zeros((1, OBJ_INT_COLUMNS), np.int64)
-    obj_int[0, O_CULL], obj_int[0, O_TEX] = cull, -1
-    obj_f = np.zeros((1, OBJ_FLOAT_COLUMNS))
-    obj_f[0, O_OPACITY] = 1.0
-    texels, info = pack_textures([])
-    nv = len(clip)
-    geometry = read_only(Geometry(clip, np.zeros((nv, 3)), np.zeros((nv, 3)), np.zeros((nv, 2)), tris,
-                                  np.zeros(len(tris), np.int32)))
-    return geometry, read_only(Materials(obj_int, obj_f, texels, info, np.zeros((1, 4, 3)), BARYCENTRIC_COLOURS))
-
 
 NO_FRAGMENTS = Fragments(np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0), np.zeros(0))
-
-
-def raster_direct(clip, tris, width, height, cull=0, n_ss=1, scissor=None, directx=False):
-    """Run the kernel on clip-space vertices; returns (depth, tri, b1, b2, drawn)."""
-    geometry, materials = one_object(clip, tris, cull)
-    hn, wn = height * n_ss, width * n_ss
-    buf = SampleBuffers(np.full((hn, wn), np.inf), np.full((hn, wn), -1, np.int32), np.zeros((hn, wn)),
-                        np.zeros((hn, wn)))
-    sc = np.array(scissor if scissor is not None else (0, 0, width, height), np.int64)
-    marks = DrawnMarks(np.zeros(len(geometry.tris), np.uint8), np.zeros(len(geometry.clip), np.uint8))
-    drawn, _ = rasterize(geometry, materials, np.arange(len(geometry.tris), dtype=np.int64),
-                         Viewport(directx, n_ss, sc), buf, False, NO_FRAGMENTS, marks)
-    return buf.depth, buf.tri, buf.b1, buf.b2, drawn
-
-
-def screen_to_clip(points, width, height, w=1.0, z=0.5):
-    """Screen (x, y) -> clip (x, y, z, w) for eq. 15.6 inverted (exact for dyadic values)."""
-    p = np.asarray(points, dtype=np.float64)
-    x = (p[:, 0] / width * 2.0 - 1.0) * w
-    y = (1.0 - p[:, 1] / height * 2.0) * w
-    return np.stack([x, y, np.full(len(p), z * w), np.full(len(p), w)], axis=1)
 
 
 def test_top_left_rule_on_sample_centres():
@@ -156,11 +117,9 @@ def test_supersampled_grid_positions():
 
 
 FUZZ = textwrap.dedent("""
-    import json, sys
+    import json
     import numpy as np
-    sys.path.insert(0, {here!r})
-    from test_ch15_raster import raster_direct
-    from test_ch15_pipeline import make_object, make_scene
+    from builders import make_object, make_scene, raster_direct
     from impl.render import render
     from impl.render.clip import clip_matrix
     rng = np.random.default_rng(0)
@@ -183,16 +142,16 @@ FUZZ = textwrap.dedent("""
                           uvs=rng.normal(0, 1e6, (30, 2)))
         res = render(make_scene([obj], width=29, height=17, ssaa=1 + trial % 2))
         assert res.color.shape == (17, 29, 3)
-    print(json.dumps({{"triangles_drawn": int(n_tri)}}))
+    print(json.dumps({"triangles_drawn": int(n_tri)}))
 """)
 
 
 def test_fuzz_hostile_triangles_with_bounds_checking(tmp_path):
     here = os.path.dirname(os.path.abspath(__file__))
     script = tmp_path / "fuzz.py"
-    script.write_text(FUZZ.format(here=here))
-    env = dict(os.environ, NUMBA_BOUNDSCHECK="1",
-               NUMBA_CACHE_DIR=os.path.join(tempfile.gettempdir(), "mathprimer3d-numba-boundscheck"))
+    script.write_text(FUZZ)
+    env = subprocess_env(NUMBA_BOUNDSCHECK="1",
+                         NUMBA_CACHE_DIR=os.path.join(tempfile.gettempdir(), "mathprimer3d-numba-boundscheck"))
     proc = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, env=env,
                           cwd=os.path.dirname(os.path.dirname(here)), timeout=300)
     assert proc.returncode == 0, proc.stderr[-3000:]

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from builders import fixture_toml
 from impl.scene import Scene, SceneError, list_fixtures, load_scene
 from impl.scene.loader import is_convex
 from impl.scene.texture_images import BUILTINS, MARKER_COLOR, QUADRANT_COLORS, checker, cutout, quadrants, uvgrid
@@ -22,7 +23,7 @@ def fixture(tmp_path, text, name="s"):
     return path
 
 
-HEADER = '[scene]\nchapter = 15\n[camera]\nposition = [0, 0, -3]\ntarget = [0, 0, 0]\n'
+HEADER = fixture_toml(camera={"position": [0, 0, -3], "target": [0, 0, 0]})
 TRI = ('[[objects]]\nmesh = "triangles"\nvertices = [[-1, -1, 0], [0, 1, 0], [1, -1, 0]]\n'
        "indices = [[0, 1, 2]]\n")
 

@@ -14,7 +14,7 @@ from impl.render import render
 from impl.render.shading import (clamp_color, fog_density, linear_ramp, pack_frame, pack_lights,
                                  scale_color_to_max, shade_points, spot_cone)
 from impl.scene.model import Attenuation, Fog, Light, Lighting
-from test_ch15_pipeline import make_material, make_object, make_scene, quad_object
+from builders import make_material, make_object, make_scene, quad_object
 
 
 def frame_for(eye=(0, 0, 0), forward=(0, 0, 1), ambient=(0, 0, 0), fog=None, lighting=None):

@@ -12,7 +12,7 @@ import pytest
 from impl.render import render
 from impl.render.texture import pack_textures, sample_texture
 from impl.scene.model import Texture
-from test_ch15_pipeline import make_material, make_scene, quad_object
+from builders import make_material, make_scene, quad_object
 
 
 def tex(texels, filt="bilinear", wrap="repeat"):

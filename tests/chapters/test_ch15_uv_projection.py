@@ -5,6 +5,7 @@ atan2/acos of unit vectors); equality checks are exact."""
 import numpy as np
 import pytest
 
+from builders import fixture_toml
 from impl.geometry import signed_area_2d
 from impl.mesh import box, icosphere, plane, quad, teapot, uv_sphere
 from impl.mesh.uv_projection import UV_PROJECTIONS, project_uvs
@@ -74,12 +75,13 @@ def test_bad_method_and_scene_key(tmp_path):
     with pytest.raises(ValueError, match="planar_z"):
         project_uvs(box(), "planar")
     scene = tmp_path / "s.toml"
-    head = '[scene]\nchapter = 15\ndescription = "x"\n[image]\nwidth = 8\nheight = 6\n'
-    scene.write_text(head + '[camera]\nposition = [0, 0, -4]\ntarget = [0, 0, 0]\n'
-                     '[[objects]]\nmesh = "box"\nuv_projection = "spherecal"\n')
+
+    def boxed(projection):
+        return fixture_toml(scene={"chapter": 15, "description": "x"}, image={"width": 8, "height": 6},
+                            objects=[{"mesh": "box", "uv_projection": projection}])
+    scene.write_text(boxed("spherecal"))
     with pytest.raises(SceneError, match="uv_projection.*spherical"):
         load_scene(scene)
-    scene.write_text(head + '[camera]\nposition = [0, 0, -4]\ntarget = [0, 0, 0]\n'
-                     '[[objects]]\nmesh = "box"\nuv_projection = "cubic"\n')
+    scene.write_text(boxed("cubic"))
     obj = load_scene(scene).objects[0]
     np.testing.assert_allclose(obj.uvs[obj.indices], _corner_uvs(project_uvs(box(), "cubic")), atol=0)

@@ -17,7 +17,7 @@ import pytest
 from reference.exr import write_rgb_exr
 from reference.goldens import GoldenError, golden_status, read_golden
 
-from test_plugin import FAKES, add_scene, project, results  # noqa: F401  (pytester project of fakes)
+from builders import FAKES, add_scene, results
 
 pytest_plugins = ["pytester"]
 

@@ -11,7 +11,7 @@ from reference.exr import write_rgb_exr
 from reference.goldens import read_golden
 from reference.harness import history
 
-from test_plugin import add_scene, project, results  # noqa: F401  (pytester project of fakes)
+from builders import add_scene, results
 
 pytest_plugins = ["pytester"]
 

@@ -11,25 +11,12 @@ import pytest
 from impl.optional import MissingDependency, require
 from reference import goldens, project
 from reference.cli import main as reference_main
+from builders import DIRECTIONAL, fixture_toml
 
-TINY = """
-[scene]
-chapter = 15
-[image]
-width = 8
-height = 6
-[camera]
-position = [0, 0, -4]
-target = [0, 0, 0]
-fov_x = 60
-[[objects]]
-mesh = "sphere"
-params = { radius = 1.0, rings = 4, segments = 8 }
-material = { diffuse = [0.8, 0.5, 0.2] }
-[[lights]]
-type = "directional"
-direction = [1, -1, 1]
-"""
+TINY = fixture_toml(image={"width": 8, "height": 6}, camera={"position": [0, 0, -4], "target": [0, 0, 0], "fov_x": 60},
+                    objects=[{"mesh": "sphere", "params": {"radius": 1.0, "rings": 4, "segments": 8},
+                              "material": {"diffuse": [0.8, 0.5, 0.2]}}],
+                    lights=[DIRECTIONAL])
 
 
 def test_the_project_is_found_from_the_ini_file_like_pytest(tmp_path):

@@ -17,34 +17,20 @@ from pathlib import Path
 
 import pytest
 
+from builders import DIRECTIONAL, fixture_toml
+
 REPO = Path(__file__).resolve().parents[2]
 PLUGIN = "reference.harness.plugin"
 #: ``-p PLUGIN`` where the installed package predates its entry point (an old editable install)
 LOAD = [] if any(ep.name == PLUGIN for ep in entry_points(group="pytest11")) else ["-p", PLUGIN]
 
-BALL = """
-[scene]
-chapter = 15
-description = "A small lit sphere"
-[image]
-width = 40
-height = 30
-background = [0.05, 0.05, 0.08]
-[camera]
-position = [0, 0, -4]
-target = [0, 0, 0]
-fov_x = 60
-[ambient]
-color = [0.1, 0.1, 0.1]
-[[objects]]
-mesh = "sphere"
-params = { radius = 1.0, rings = 8, segments = 16 }
-shading = "gouraud"
-material = { diffuse = [0.8, 0.5, 0.2] }
-[[lights]]
-type = "directional"
-direction = [1, -1, 1]
-"""
+BALL = fixture_toml(scene={"chapter": 15, "description": "A small lit sphere"},
+                    image={"width": 40, "height": 30, "background": [0.05, 0.05, 0.08]},
+                    camera={"position": [0, 0, -4], "target": [0, 0, 0], "fov_x": 60},
+                    ambient={"color": [0.1, 0.1, 0.1]},
+                    objects=[{"mesh": "sphere", "params": {"radius": 1.0, "rings": 8, "segments": 16},
+                              "shading": "gouraud", "material": {"diffuse": [0.8, 0.5, 0.2]}}],
+                    lights=[DIRECTIONAL])
 
 
 def run(args, cwd, check=True):

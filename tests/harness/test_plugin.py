@@ -2,115 +2,17 @@
 stale, error), the empty-session rule, one render per scene, the chapters page, and the
 xdist merge into one report. The scene loader and renderer are small fakes (ini options
 ``harness_scene_loader`` / ``harness_renderer``) so these tests do not depend on impl; the
-goldens are real contract-F folders written by ``reference.goldens``. A fixture's ``[fake]``
-table sets the picture, its objects' triangle counts and the render statistics."""
-import hashlib
-import json
+goldens are real folders written by ``reference.goldens``. A fixture's ``[fake]``
+table sets the picture, its objects' triangle counts and the render statistics (the fakes and
+``add_scene``: ``tests/builders.py``; the ``project`` fixture: ``tests/harness/conftest.py``)."""
 import textwrap
-from pathlib import Path
-from types import ModuleType
 
-import numpy as np
 import pytest
 
-# pytester's in-process runs drop modules first imported inside them; re-importing a
-# nanobind extension (OpenImageIO) in one process aborts it, so import them here, once.
-import flip_evaluator  # noqa: F401
-import jinja2  # noqa: F401
-import OpenImageIO  # noqa: F401
-import scipy.special  # noqa: F401
-import skimage.metrics  # noqa: F401
-from reference.goldens import write_golden_folder
+from builders import add_scene, results
 
 pytest_plugins = ["pytester"]
 
-FAKES = textwrap.dedent('''
-    """Fake scene loader and renderer: a fixture's [fake] table sets the picture."""
-    import hashlib, tomllib
-    from pathlib import Path
-    from types import SimpleNamespace
-    import numpy as np
-
-    def load_scene(path, root=None):
-        data = Path(path).read_bytes()
-        raw = tomllib.loads(data.decode())
-        fake = raw.get("fake", {})
-        objects = tuple(SimpleNamespace(indices=np.zeros((n, 3), np.int32))
-                        for n in fake.get("triangles", []))
-        return SimpleNamespace(name=Path(path).stem, path=Path(path), compare=raw.get("compare", {}),
-                               sha256=hashlib.sha256(data).hexdigest(), pbr=raw.get("pbr"),
-                               image=SimpleNamespace(ssaa=1), fake=fake, objects=objects)
-
-    def picture(fake, h=24, w=32):
-        y, x = np.mgrid[0:h, 0:w]
-        b = fake.get("brightness", 0.5)
-        color = np.stack([b * x / w, b * y / h, np.full((h, w), b)], -1).astype(np.float32)
-        obj = ((x > 8) & (x < 24)).astype(np.int32)
-        n = np.zeros((h, w, 3), np.float32); n[..., 2] = -obj
-        gb = {"depth": np.where(obj > 0, 3.0, np.inf).astype(np.float32), "normal": n, "geo_normal": n,
-              "uv": np.stack([x / w, y / h], -1).astype(np.float32) * obj[..., None],
-              "object_id": obj, "triangle_id": np.where(obj > 0, 0, -1).astype(np.int32),
-              "albedo": (0.5 * obj[..., None] * np.ones(3)).astype(np.float32)}
-        return SimpleNamespace(color=color, gbuffer=gb, stats={})
-
-    def render(scene):
-        with open(Path(scene.path).parent.parent / "renders.log", "a") as f:
-            f.write(scene.name + "\\n")
-        if scene.fake.get("raise"):
-            raise RuntimeError("renderer exploded")
-        result = picture(scene.fake)
-        result.stats = scene.fake.get("stats", {})      # [fake.stats]: impl.scene.results.RENDER_STATS
-        return result
-''')
-
-INI = textwrap.dedent("""
-    [pytest]
-    pythonpath = .
-    harness_scenes_dir = scenes
-    harness_scene_loader = fakes:load_scene
-    harness_renderer = fakes:render
-""")
-
-
-@pytest.fixture
-def project(pytester):
-    pytester.makefile(".ini", pytest=INI)
-    pytester.makepyfile(conftest='pytest_plugins = ["reference.harness.plugin"]', fakes=FAKES)
-    (pytester.path / "scenes").mkdir()
-    fakes = ModuleType("fakes")
-    exec(FAKES, fakes.__dict__)
-    return pytester, fakes
-
-
-def add_scene(pytester, fakes, name, body="", golden="same", golden_body=None, scenes=None):
-    """Write scenes/NAME.toml (or ``scenes``/NAME.toml) and (unless golden is None) its golden,
-    rendered by the fake from ``golden_body`` (default: the same fixture). ``golden="stale"``
-    records a wrong hash."""
-    path = (scenes or pytester.path / "scenes") / f"{name}.toml"
-    path.write_text(body)
-    if golden is None:
-        return path
-    import tomllib
-    raw = tomllib.loads(golden_body if golden_body is not None else body)
-    pic = fakes.picture(raw.get("fake", {}))
-    sha = hashlib.sha256(path.read_bytes()).hexdigest() if golden != "stale" else "0" * 64
-    folder = pytester.path / "golden" / name
-    folder.mkdir(parents=True)
-    pbr = {}
-    if "pbr" in raw:       # a noisy mean around the picture, with its per-sample variance
-        rng = np.random.default_rng(5)
-        var = np.full(pic.color.shape, 0.01, np.float32)
-        pbr = {"pbr": (pic.color + rng.normal(0, np.sqrt(0.01 / 64), pic.color.shape)).astype(np.float32),
-               "pbr_variance": var}
-    write_golden_folder(folder, gbuffer=pic.gbuffer, book=pic.color,
-                        meta={"scene_sha256": sha, "spp": 1, "command": "test",
-                              "pbr": {"spp": 64, "images": 8}},
-                        preview=(pic.color * 255).astype("uint8"), **pbr)
-    return path
-
-
-def results(pytester):
-    return json.loads((pytester.path / "reports" / "results.json").read_text())
 
 
 def test_pass_renders_once_per_scene_and_writes_the_report(project):

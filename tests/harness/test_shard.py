@@ -13,7 +13,7 @@ import pytest
 from reference.cli import main as reference_main
 from reference.harness import merge, shard
 
-from test_plugin import add_scene, project, results  # noqa: F401  (pytester project of fakes)
+from builders import add_scene, results
 
 pytest_plugins = ["pytester"]
 

@@ -194,10 +194,7 @@ def test_book_all_pixel_metrics_keep_the_ties(loaded):
 def test_depth_order_swap_is_no_tie(loaded):
     """impl's render with the front quad moved behind the back one by 0.01 (5e-3 relative,
     25 depth tolerances): the whole overlap shows the wrong quad and not one pixel of it is a tie."""
-    import sys
-    from pathlib import Path
-    sys.path.insert(0, str(Path(__file__).parent))
-    from test_negative_controls import depth_order_swapped
+    from builders import depth_order_swapped
 
     scene, golden, _ = loaded["ch15_tie_depth_order"]
     wrong = render(depth_order_swapped(scene))

@@ -129,3 +129,23 @@ def scene(name, objects, *, lights=(), cam=None, width=64, height=48, background
 
 __all__ = ["quad_xy", "plane_xz", "cube", "sphere", "material", "texture", "obj", "camera", "directional",
            "point", "spot", "scene", "Pbr", "Lighting"]
+
+
+def small_scene(name="tiny", salt="", pbr=None):
+    """A textured wall, a front-culled cube and a translucent quad under two lights (ssaa 2)."""
+    tex = texture(np.random.default_rng(0).random((4, 4, 3)), "bilinear")
+    return scene(name, [obj("wall", quad_xy(8, z=2.0), mat=material((1, 1, 1), texture=tex)),
+                        obj("cube", cube(1.0), orientation=(30, 20, 0), cull="front",
+                            mat=material((0.2, 0.6, 0.9), specular=(0.5, 0.5, 0.5), shininess=16)),
+                        obj("glass", quad_xy(1.0, z=-1.0), position=(0.8, 0.5, 0),
+                            mat=material((1, 0, 0), opacity=0.4))],
+                 lights=[directional((0.3, -0.5, 1.0)), point((1, 1, -2), (2, 2, 2))],
+                 ambient=(0.1, 0.1, 0.1), cam=camera((0, 0, -4)), width=32, height=24, ssaa=2,
+                 salt=salt, pbr=pbr)
+
+
+def pbr_scene(name="tiny_pbr"):
+    """A lit sphere with a [pbr] table (direct integrator, 32 spp, 2 images)."""
+    return scene(name, [obj("ball", sphere(1.0, 12, 24), mat=material((0.8, 0.5, 0.2)))],
+                 lights=[directional((1, -1, 1))], cam=camera((0, 0, -4)), width=24, height=18,
+                 pbr=Pbr("direct", 32, 2))

@@ -11,29 +11,12 @@ import numpy as np
 import pytest
 
 import refscenes as rs
+from refscenes import pbr_scene, small_scene
 from reference import goldens
 from reference.render_golden import render_scene, write_scene_golden
 
 REPO = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
-
-
-def small_scene(name="tiny", salt="", pbr=None):
-    tex = rs.texture(np.random.default_rng(0).random((4, 4, 3)), "bilinear")
-    return rs.scene(name, [rs.obj("wall", rs.quad_xy(8, z=2.0), mat=rs.material((1, 1, 1), texture=tex)),
-                           rs.obj("cube", rs.cube(1.0), orientation=(30, 20, 0), cull="front",
-                                  mat=rs.material((0.2, 0.6, 0.9), specular=(0.5, 0.5, 0.5), shininess=16)),
-                           rs.obj("glass", rs.quad_xy(1.0, z=-1.0), position=(0.8, 0.5, 0),
-                                  mat=rs.material((1, 0, 0), opacity=0.4))],
-                    lights=[rs.directional((0.3, -0.5, 1.0)), rs.point((1, 1, -2), (2, 2, 2))],
-                    ambient=(0.1, 0.1, 0.1), cam=rs.camera((0, 0, -4)), width=32, height=24, ssaa=2,
-                    salt=salt, pbr=pbr)
-
-
-def pbr_scene(name="tiny_pbr"):
-    return rs.scene(name, [rs.obj("ball", rs.sphere(1.0, 12, 24), mat=rs.material((0.8, 0.5, 0.2)))],
-                    lights=[rs.directional((1, -1, 1))], cam=rs.camera((0, 0, -4)), width=24, height=18,
-                    pbr=rs.Pbr("direct", 32, 2))
 
 
 def test_golden_round_trip_meta_and_status(tmp_path):
@@ -134,7 +117,7 @@ SCALAR_SCRIPT = """
 import sys, numpy as np, warnings
 from reference.variant import mitsuba, chosen_variant
 mitsuba("scalar_rgb")
-from test_reference_goldens import small_scene
+from refscenes import small_scene
 from reference.render_golden import render_scene
 r = render_scene(small_scene())
 np.savez(sys.argv[1], book=r.book, variant=chosen_variant(), **r.gbuffer)

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from builders import fixture_toml
 from impl.scene import load_scene
 from reference.coordinate_frames import camera_frame
 from reference.passes.gbuffer import render_gbuffer
@@ -20,21 +21,10 @@ TRIANGLE = [[-1.5, -1.0, 0.0], [0.0, 1.5, 0.0], [1.5, -1.2, 0.0]]   # clockwise 
 
 def _fixture(tmp_path, scale) -> str:
     path = tmp_path / "mirrored_uv.toml"
-    path.write_text(f"""[scene]
-chapter = 15
-[image]
-width = 48
-height = 40
-[camera]
-position = [0.2, 0.1, -5.0]
-target = [0.0, 0.0, 0.0]
-[[objects]]
-mesh = "triangles"
-vertices = {TRIANGLE}
-indices = [[0, 1, 2]]
-scale = {scale}
-cull = "none"
-""")
+    path.write_text(fixture_toml(image={"width": 48, "height": 40},
+                                 camera={"position": [0.2, 0.1, -5.0], "target": [0.0, 0.0, 0.0]},
+                                 objects=[f'mesh = "triangles"\nvertices = {TRIANGLE}\nindices = [[0, 1, 2]]\n'
+                                          f'scale = {scale}\ncull = "none"']))
     return load_scene(path, root=tmp_path)
 
 

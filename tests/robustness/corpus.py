@@ -15,29 +15,20 @@ import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-GOOD = """\
-[scene]
-chapter = 15
-description = "robustness corpus: the good fixture the bad ones are edits of"
-[image]
-width = 16
-height = 12
-[camera]
-position = [0, 0, -4]
-target = [0, 0, 0]
-fov_x = 60
-{camera}
-[[objects]]
-{object}
-[[lights]]
-type = "directional"
-direction = [1, -1, 1]
-"""
+from builders import DIRECTIONAL, fixture_toml
+
+#: The [camera] table of the good fixture; ``fixture(camera=...)`` appends lines to it.
+CAMERA = "position = [0, 0, -4]\ntarget = [0, 0, 0]\nfov_x = 60\n"
 SPHERE = 'mesh = "sphere"\nparams = { radius = 1.0, rings = 6, segments = 12 }'
 
 
 def fixture(camera: str = "", obj: str = SPHERE) -> str:
-    return GOOD.format(camera=camera, object=obj)
+    """The good fixture, with ``camera`` lines added to its [camera] table and ``obj`` as the
+    body of its one [[objects]] table."""
+    return fixture_toml(scene={"chapter": 15, "description": "robustness corpus: the good fixture "
+                                                           "the bad ones are edits of"},
+                        image={"width": 16, "height": 12}, camera=CAMERA + camera, objects=[obj],
+                        lights=[DIRECTIONAL])
 
 
 @dataclass

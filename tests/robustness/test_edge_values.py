@@ -14,7 +14,7 @@ from impl.math import quaternion as Q, vector as V
 from impl.mesh.normals import vertex_normals
 from impl.mesh.weld import weld_map
 from impl.scene import SceneError, load_scene
-from scenes import obj, write_fixture
+from builders import obj, write_fixture
 
 CASES = {   # body -> the key the error must name
     "weld_1e308": (obj("sphere", "weld = 1e308\n"), "objects[0].weld"),
@@ -41,8 +41,7 @@ def test_edge_values_give_a_scene_error_naming_the_key(tmp_path, name):
 
 
 def test_camera_far_away_is_refused_with_its_own_key(tmp_path):
-    path = tmp_path / "far.toml"
-    path.write_text('[scene]\nchapter = 15\n[camera]\nposition = [0, 0, -1e308]\ntarget = [0, 0, 0]\n' + obj())
+    path = write_fixture(tmp_path, obj(), "far", camera={"position": [0, 0, -1e308], "target": [0, 0, 0]})
     with pytest.raises(SceneError, match=r"camera\.position: expected a list of 3 numbers \(finite, \|x\| <= 1e\+12\)"):
         load_scene(path)
 

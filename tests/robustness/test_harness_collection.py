@@ -12,19 +12,12 @@ import OpenImageIO  # noqa: F401
 import scipy.special  # noqa: F401
 import skimage.metrics  # noqa: F401
 
+from builders import fixture_toml
+
 pytest_plugins = ["pytester"]
 
-GOOD = """[scene]
-chapter = 15
-[image]
-width = 16
-height = 12
-[camera]
-position = [0, 0, -5]
-target = [0, 0, 0]
-[[objects]]
-mesh = "box"
-"""
+GOOD = fixture_toml(image={"width": 16, "height": 12}, camera={"position": [0, 0, -5], "target": [0, 0, 0]},
+                   objects=[{"mesh": "box"}])
 
 
 def test_a_deeply_nested_fixture_is_one_error_not_a_stopped_session(pytester):

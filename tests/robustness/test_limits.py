@@ -14,7 +14,7 @@ from impl.mesh.io import write_mesh
 from impl.scene import SceneError, load_scene
 from impl.scene.limits import LIMITS, OBJECT_TRIANGLES
 from isolated import one_clean_line, run_isolated
-from scenes import obj, write_fixture
+from builders import obj, write_fixture
 
 HUGE = [("icosphere", "subdivisions = 14", 20 * 4 ** 14),
         ("sphere", "rings = 100000, segments = 100000", 2 * 10 ** 10),

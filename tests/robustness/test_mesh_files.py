@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from builders import fixture_toml
 from impl.mesh.generators import box, teapot
 from impl.mesh.io import MeshFileError, read_mesh, write_mesh
 from impl.mesh.trimesh import TriMesh
@@ -47,8 +48,8 @@ def test_every_malformed_mesh_file_gives_one_clean_error(tmp_path):
 
 def fixture(tmp_path, mesh_file: str) -> str:
     scene = tmp_path / "scene.toml"
-    scene.write_text(f'[scene]\nchapter = 14\n[camera]\nposition = [0, 0, -5]\ntarget = [0, 0, 0]\n'
-                     f'[[objects]]\nmesh = "file"\nfile = "{mesh_file}"\n')
+    scene.write_text(fixture_toml(scene={"chapter": 14}, camera={"position": [0, 0, -5], "target": [0, 0, 0]},
+                                  objects=[{"mesh": "file", "file": mesh_file}]))
     return str(scene)
 
 

@@ -7,7 +7,7 @@ import pytest
 from impl.scene import SceneError, load_scene
 from impl.scene.visibility_table import METHODS as SPECS
 from impl.visibility.select import METHOD_KEYS, METHODS, select_objects
-from scenes import obj, write_fixture
+from builders import obj, write_fixture
 
 ROOMS = obj("box", 'group = "hall"\n') + obj("box", 'group = "kitchen"\nposition = [3, 0, 0]\n')
 BAD_VISIBILITY = [
