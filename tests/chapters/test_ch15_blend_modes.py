@@ -14,7 +14,7 @@ import pytest
 
 from impl.render import render
 from impl.scene.model import Lighting, Texture
-from test_ch15_pipeline import make_material, make_scene, quad_object
+from builders import make_material, make_scene, quad_object
 
 TOL = 1e-6
 D = np.array([0.2, 0.5, 0.8])          # the opaque wall (dst)
