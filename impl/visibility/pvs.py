@@ -8,8 +8,8 @@ views, so every direction from the viewpoint is covered) and collect the IDs fou
 ``object_id`` G-buffer. The cell's own objects are implicit (always in its set).
 
 Imperfect by nature (16.6.1): a viewpoint not sampled, or an object thinner than a sample pixel, can
-be missed. Transparent objects never enter the ID buffer
-(:data:`impl.scene.results.GBUFFER_CHANNELS`), so they are always kept.
+be missed. Layered objects (transparent or blended, ``Material.layered``) never enter the ID
+buffer (:data:`impl.scene.results.GBUFFER_CHANNELS`), so they are always kept.
 """
 from __future__ import annotations
 

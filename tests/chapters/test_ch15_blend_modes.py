@@ -9,6 +9,8 @@ cases differ by >= 0.05).
 """
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -128,3 +130,17 @@ def test_blend_defaults_to_alpha_and_layered_means_blended_after_the_opaque_pass
     assert make_material().blend == "alpha" and not make_material().layered
     assert make_material(opacity=0.5).layered
     assert all(make_material(blend=mode).layered for mode in ("add", "subtract", "multiply"))
+
+
+def test_layered_objects_are_in_every_potentially_visible_set():
+    """They never enter the ID buffer PVS sampling reads (16.6.1), so every cell keeps them;
+    an opaque object of another room seen from nowhere is dropped."""
+    from impl.visibility.pvs import compute_pvs
+
+    def in_room(obj, room):
+        return dataclasses.replace(obj, group=room)
+    objects = [in_room(wall(), "a"), in_room(layer("add"), "b"), in_room(layer("alpha", x0=2, x1=3), "b"),
+               in_room(layer("alpha", x0=4, x1=5, opacity=0.5), "b")]
+    pvs = compute_pvs(make_scene(objects), {"a": [(0, 0, 0)]}, lambda scene: np.zeros((4, 4), np.int32),
+                      resolution=4)
+    assert pvs["a"].tolist() == [0, 1, 3]
