@@ -33,6 +33,7 @@ FEATURES = {
     "texture": "built-in, PNG and generated textures, filters, wraps, uv projections",
     "pattern": "material.pattern (barycentric tiling)",
     "opacity": "material.opacity < 1 (blending in fixture order)",
+    "blend": 'material.blend = "add" | "subtract" | "multiply" (opacity 1, in fixture order)',
     "alpha_test": "material.alpha_cutoff (alpha test)",
     "fog": "[fog] radial or depth",
     "ssaa": "image.ssaa 2..3",
@@ -407,6 +408,8 @@ def draw_material(d: Draw, *, pbr: bool = False) -> dict:
         m["pattern"] = {"type": "barycentric", "triangle": [d.vec(-1.5, 1.5) for _ in range(3)]}
     if d.chance(0.15, "opacity"):
         m["opacity"] = d.num(0.2, 0.95)
+    elif d.chance(0.12, "blend"):
+        m["blend"] = d.pick(("add", "subtract", "multiply"))
     if d.chance(0.15, "alpha_test"):
         m["alpha_cutoff"] = d.num(0.05, 0.95)
         if "texture" not in m and "pattern" not in m and d.chance(0.7, "texture"):

@@ -16,7 +16,7 @@ IMAGE_KEYS = ("ssaa", "background")
 CAMERA_KEYS = ("pixel_aspect", "clip_style", "up", "near", "far", "fov_x")
 OBJECT_KEYS = ("array", "orientation", "quaternion", "scale", "normals", "weld", "cull", "shading",
                "uv_projection", "uvs", "vertex_normals")
-MATERIAL_KEYS = (("texture", "texture_filter", "texture_wrap"), ("pattern",), ("opacity",),
+MATERIAL_KEYS = (("texture", "texture_filter", "texture_wrap"), ("pattern",), ("opacity",), ("blend",),
                  ("alpha_cutoff",), ("specular", "shininess"), ("texture_filter",), ("texture_wrap",),
                  ("diffuse",))
 LIGHT_KEYS = (("attenuation",), ("hotspot",), ("specular",))

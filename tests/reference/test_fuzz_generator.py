@@ -73,7 +73,7 @@ def test_every_drawn_fixture_loads_and_the_schema_is_covered(assets):
                                             "pixel_aspect", "clip_style")]
                 + ["clip_style:opengl", "clip_style:directx", "image:ssaa", "image:background"]
                 + [f"material:{k}" for k in ("diffuse", "specular", "shininess", "texture", "texture_filter",
-                                              "texture_wrap", "opacity", "alpha_cutoff", "pattern")]
+                                              "texture_wrap", "opacity", "blend", "alpha_cutoff", "pattern")]
                 + ["texture:builtin", "texture:textures/fuzz_noise.png", "texture:textures/fuzz_alpha.png"]
                 + [f"object:{k}" for k in ("orientation", "quaternion", "scale", "array", "cull", "shading",
                                             "normals", "weld", "uvs", "vertex_normals",
