@@ -103,6 +103,10 @@ METHODS: dict[str, dict[str, Key]] = {
     "pvs": {**_COMMON,
             "viewpoints": Key({}, _viewpoints, "{room = [[x, y, z], ...]} sample points per cell"),
             "resolution": Key(64, _integer(1, MAX_PVS_RESOLUTION), "cube face size of the id renders")},
+    "occlusion": {**_COMMON,
+                  "batch": Key(4, _integer(1), "objects per front-to-back batch: the first batch is drawn "
+                               "unqueried, each later object's box is queried against the z-buffer of the "
+                               "objects kept before its batch (16.1.2)")},
     "portals": {**_COMMON,
                 "portals": Key([], _portals, "[{name, rooms = [a, b], vertices = [[x, y, z], ...], open}]"),
                 "viewer_room": Key(None, _string, "the camera's room (default: the room whose bounds "

@@ -9,11 +9,24 @@ golden harness's default renderer use this function.
 """
 from __future__ import annotations
 
+import dataclasses
+import numbers
+
 from impl.render import RenderResult, render
+from impl.scene.limits import MAX_SSAA
 
 from .select import select_objects
 
 __all__ = ["render_scene"]
+
+
+def _drawn_as(scene, ssaa):
+    """``scene`` with the sample grid the frame is drawn on (an occlusion query must see the
+    samples the render uses); a bad ``ssaa`` is left for ``render`` to refuse."""
+    valid = isinstance(ssaa, numbers.Integral) and 1 <= ssaa <= MAX_SSAA
+    if not valid or ssaa == scene.image.ssaa:
+        return scene
+    return dataclasses.replace(scene, image=dataclasses.replace(scene.image, ssaa=int(ssaa)))
 
 
 def render_scene(scene, *, ssaa: int | None = None, gbuffer: bool = True,
@@ -23,7 +36,7 @@ def render_scene(scene, *, ssaa: int | None = None, gbuffer: bool = True,
     ``threads`` as for ``render``."""
     if not scene.visibility.get("method"):
         return render(scene, ssaa=ssaa, gbuffer=gbuffer, threads=threads)
-    selection = select_objects(scene)
+    selection = select_objects(_drawn_as(scene, ssaa))
     result = render(scene, ssaa=ssaa, objects=selection.indices, gbuffer=gbuffer, threads=threads)
     result.stats = {"visibility": selection.stats, **result.stats}
     return result

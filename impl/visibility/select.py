@@ -6,7 +6,7 @@ overrides them). Their defaults and checks are defined once, in
 :data:`METHODS` here adds each method's builder and query:
 
 =============  =============================================================================
-method         "frustum" | "grid" | "quadtree" | "octree" | "bsp" | "pvs" | "portals"
+method         "frustum" | "grid" | "quadtree" | "octree" | "bsp" | "pvs" | "occlusion" | "portals"
 exact_clipping true: boxes no single plane rejects are decided by clipping their faces (16.1.1);
                default false (they are kept: "often cheaper to just render")
 volume         frustum: "box" (AABB outcodes, default) or "sphere" (world planes, 13.15)
@@ -24,12 +24,16 @@ viewpoints     pvs: {room = [[x, y, z], ...]} sample points per cell; ``resoluti
                face size of the ID renders)
 portals        portals: [{name, rooms = [a, b], vertices = [[x, y, z], ...], open = true}];
                ``viewer_room`` (default: the room whose bounds hold the camera)
+batch          occlusion: objects per front-to-back batch (default 4); the first batch is drawn
+               unqueried, every later box is rasterised against the z-buffer (16.1.2)
 =============  =============================================================================
 
 Rooms / cells are the objects' ``group``; objects without a group are frustum-tested only.
 Stats: ``method``, ``objects_total``, ``objects_selected``, ``triangles_selected``,
 ``objects_tested`` (individual box tests), ``nodes_visited`` / ``cells_visited``,
-``rooms_rendered`` / ``rooms_considered`` / ``rooms_untouched``, ``build_s`` (structure, memoised
+``rooms_rendered`` / ``rooms_considered`` / ``rooms_untouched``, occlusion: ``objects_queried``,
+``objects_occluded``, ``occluders``, ``near_kept``, ``samples_passed``, ``samples_per_query``,
+``depth_passes``; ``build_s`` (structure, memoised
 per objects tuple: ``structure_cached``), ``query_s``, ``time_s``.
 """
 from __future__ import annotations
@@ -52,6 +56,8 @@ from .bounds import object_boxes, world_vertices
 from .frustum import boxes_visible, frustum_corners, spheres_visible
 from .grid import Grid
 from .object_bsp import ObjectBSP
+from .occlusion_culling import occlusion_cull
+from .occlusion_query import DepthQuery
 from .octree import Octree
 from .portal import Portal, PortalGraph
 from .pvs import compute_pvs
@@ -186,6 +192,18 @@ def _pvs(f: Frame):
     return f.frustum_only(np.union1d(pvs[cell], loose))
 
 
+def _occlusion(f: Frame):
+    zbuffer = DepthQuery(f.scene)
+    result = occlusion_cull(f.frustum_only(f.everyone), f.built["box_min"], f.built["box_max"],
+                            [o.material.opacity >= 1.0 for o in f.scene.objects], f.view.world_to_clip,
+                            float(f.scene.camera.near), int(f.params["batch"]), zbuffer.draw, zbuffer.count)
+    f.stats.update(objects_queried=result.queried, objects_occluded=len(result.occluded),
+                   occluders=result.occluders, near_kept=result.near_kept,
+                   samples_passed=result.samples_passed, samples_per_query=zbuffer.sample_count,
+                   depth_passes=result.depth_passes)
+    return result.visible
+
+
 def _build_portals(scene, p, box_min, box_max) -> dict:
     portals = [Portal(rooms=tuple(q["rooms"]), vertices=np.asarray(q["vertices"], float),
                       open=bool(q.get("open", True)), name=str(q.get("name", ""))) for q in p["portals"]]
@@ -215,7 +233,8 @@ class Method:
 
 _BUILDERS = {"frustum": (_no_structure, _frustum), "grid": (_build_grid, _grid),
              "quadtree": (_tree_builder(Quadtree), _tree), "octree": (_tree_builder(Octree), _tree),
-             "bsp": (_build_bsp, _bsp), "pvs": (_build_pvs, _pvs), "portals": (_build_portals, _portals)}
+             "bsp": (_build_bsp, _bsp), "pvs": (_build_pvs, _pvs), "occlusion": (_no_structure, _occlusion),
+             "portals": (_build_portals, _portals)}
 METHODS = {name: Method(METHOD_SPECS[name], *_BUILDERS[name]) for name in METHOD_SPECS}
 METHOD_KEYS = {name: {"method", *m.keys} for name, m in METHODS.items()}
 

@@ -50,7 +50,7 @@ def assert_same_image(sc):
 
 def test_every_visibility_method_has_a_fixture():
     methods = {scene(n).visibility["method"] for n in FIXTURES}
-    assert methods == {"frustum", "grid", "quadtree", "octree", "bsp", "pvs", "portals"}
+    assert methods == {"frustum", "grid", "quadtree", "octree", "bsp", "pvs", "occlusion", "portals"}
 
 
 @pytest.mark.parametrize("name", FIXTURES)

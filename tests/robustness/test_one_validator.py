@@ -24,6 +24,7 @@ BAD_VISIBILITY = [
     ('method = "pvs"\nviewpoints = { garage = [[0, 1, 0]] }\n', "visibility.viewpoints.garage", '"garage"'),
     ('method = "pvs"\nviewpoints = { hall = [[0, 1]] }\n', "visibility.viewpoints.hall", "[[0, 1]]"),
     ('method = "pvs"\nresolution = 100000\n', "visibility.resolution", "100000"),
+    ('method = "occlusion"\nbatch = 0\n', "visibility.batch", "0"),
     ('method = "portals"\nviewer_room = "attic"\n', "visibility.viewer_room", '"attic"'),
     ('method = "portals"\n[[visibility.portals]]\nrooms = ["hall", "attic"]\nvertices = [[0, 0, 0], [0, 1, 0], [1, 1, 0]]\n',
      "visibility.portals[0].rooms", '"attic"'),
