@@ -20,7 +20,8 @@ camera z, strict ``z < stored``, 15.5):
 * A box reaching the near plane (its nearest corner at camera z <= near (1 + MARGIN), the eye
   inside it included) is clipped open there, so its faces may not cover what the object covers behind the
   near plane's cut: such objects are kept without a query (``near_kept``).
-* Transparent objects write no depth: they are queried like the others but never occlude.
+* Layered objects (transparent, or blended by add / subtract / multiply: ``Material.layered``)
+  write no depth: they are queried like the others but never occlude.
 """
 from __future__ import annotations
 

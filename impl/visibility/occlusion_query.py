@@ -9,8 +9,8 @@ draws both), so a box whose samples all fail on both grids hides its object on b
   (:func:`impl.render.frame.pack_frame_geometry`) and runs the same opaque pass of
   :func:`impl.render.raster.rasterize`: the buffer holds, per sample, the nearest camera z of the
   drawn objects (the strict ``z < stored`` test keeps the minimum whatever the order), with
-  their own cull modes and alpha tests. Transparent objects write no depth (15.10) and are not
-  drawn.
+  their own cull modes and alpha tests. Layered objects (transparent or blended) write no depth
+  (15.10) and are not drawn.
 * :meth:`DepthQuery.count` packs the box as a 12-triangle mesh (wound clockwise seen from
   outside, back faces culled, opaque, no texture) and runs the rasteriser's transparent pass
   (depth test, no write) with no room for fragments: it returns the number of fragments that

@@ -195,7 +195,7 @@ def _pvs(f: Frame):
 def _occlusion(f: Frame):
     zbuffer = DepthQuery(f.scene)
     result = occlusion_cull(f.frustum_only(f.everyone), f.built["box_min"], f.built["box_max"],
-                            [o.material.opacity >= 1.0 for o in f.scene.objects], f.view.world_to_clip,
+                            [not o.material.layered for o in f.scene.objects], f.view.world_to_clip,
                             float(f.scene.camera.near), int(f.params["batch"]), zbuffer.draw, zbuffer.count)
     f.stats.update(objects_queried=result.queried, objects_occluded=len(result.occluded),
                    occluders=result.occluders, near_kept=result.near_kept,

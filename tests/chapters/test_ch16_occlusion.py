@@ -163,9 +163,11 @@ def test_render_scene_queries_the_grid_it_is_asked_to_draw():
     assert culled.stats["visibility"]["objects_occluded"] == 16
 
 
-def test_a_transparent_wall_hides_nothing(tmp_path):
+@pytest.mark.parametrize("layered", ["opacity = 0.5", 'blend = "add"', 'blend = "multiply"'])
+def test_a_layered_wall_hides_nothing(tmp_path, layered):
+    """A transparent or blended wall writes no depth: what is behind it is kept."""
     sc = variant(tmp_path, [('material = { diffuse = [0.72, 0.62, 0.52] }',
-                             'material = { diffuse = [0.72, 0.62, 0.52], opacity = 0.5 }')])
+                             'material = { diffuse = [0.72, 0.62, 0.52], %s }' % layered)])
     _, full = assert_same_image(sc)
     seen = names(sc, seen_indices(full))
     kept = names(sc, select_objects(sc).indices)
