@@ -1,8 +1,9 @@
 """The HTML reports of the golden harness (Jinja2, autoescaped, offline, no network assets).
 
-``reports/index.html``     every scene x pass: status, gates with threshold and headroom,
-                           the shared metrics, culling (``[visibility]`` scenes), thumbnails;
-                           failures-only filter, sortable columns
+``reports/index.html``     one row per scene, failures first (:mod:`.index_rows`): status,
+                           worst gate as value / threshold (ratio), since when, one lazy
+                           thumbnail; a click opens its passes (gates, metrics, culling,
+                           thumbnails); filters (plain CSS) and sortable columns
 ``reports/scenes/N.html``  per scene: impl | golden | flicker | signed diff | SSIM | FLIP | pass maps,
                            gates and every metric, rendering / culling statistics, golden
                            provenance, the fixture text
@@ -24,21 +25,21 @@ import numpy as np
 
 from impl.atomic import write_text
 
-from . import history, images
+from . import history, images, index_rows
 from .json_values import json_restore, json_safe  # noqa: F401  (report.json_safe / json_restore)
 from .compare import Comparison
 
 STATUSES = ("pass", "fail", "missing", "stale", "error")
 GENERATED = ("index.html", "chapters.html", "results.json", "scenes", "img", ".parts",
              "browser-check.png", "interrupted")
+INDEX_PAGES = "index-[0-9]*.html"  # the index's pages after the first (index_rows.page_name)
 PARTIAL = "interrupted"          # where an interrupted session's partial report goes
 PANEL_WIDTH = 256
 
 
 def clear(out_dir: Path) -> None:
     """Remove what an earlier run generated (never anything else, e.g. the README)."""
-    for name in GENERATED:
-        p = out_dir / name
+    for p in [out_dir / name for name in GENERATED] + sorted(out_dir.glob(INDEX_PAGES)):
         if p.is_dir():
             shutil.rmtree(p, ignore_errors=True)
         elif p.exists():
@@ -174,6 +175,7 @@ def _env():
     env.filters["fmt"] = _fmt
     env.filters["sortval"] = _sortval
     env.filters["stat"] = _stat
+    env.filters["ratio"] = lambda q: f"{q:,.0f}" if isinstance(q, float) and 1e3 <= q < math.inf else _fmt(q, 3)
     env.filters["trend_svg"] = lambda trend: markupsafe.Markup(history.trend_svg(trend or {}))
     env.globals["changed"] = history.changed
     env.filters["url"] = lambda path: urllib.parse.quote(str(path))   # "a#b" -> "a%23b"
@@ -256,10 +258,13 @@ def write_report(out_dir: Path, records: list[dict], tests: list[dict], session:
 
     timings = dict(session.get("timings", {}))
     session = dict(session, timings=timings)
-    write_text(out_dir / "index.html", env.get_template("index.html").render(
-        common, records=records, counts=counts, statuses=STATUSES, session=session,
-        screenshot=screenshot, culling={name: culling_badge(facts.get("render"))
-                                        for name, facts in scenes.items()}))
+    rows = index_rows.scene_rows(records)
+    culling = {name: culling_badge(facts.get("render")) for name, facts in scenes.items()}
+    index_tpl = env.get_template("index.html")
+    for page in index_rows.pages(rows):
+        write_text(out_dir / page["name"], index_tpl.render(
+            common, records=records, page=page, summary=index_rows.summary(rows), counts=counts,
+            statuses=STATUSES, session=session, screenshot=screenshot, culling=culling))
 
     groups = group_tests(tests)
     totals = {"total": len(tests), "passed": sum(g["passed"] for g in groups),

@@ -1,100 +1,150 @@
-"""Real-browser check of the report: headless Chromium opens index.html and a scene page from
-the file system (offline), the pages' own self-check script reports whether every image
-loaded (document.title, read via --dump-dom), and the table has the expected rows. The report
-is built from synthetic comparisons so this test does not depend on test order; a screenshot
-of it goes into the session's report folder (reports/browser-check.png)."""
+"""Real-browser check of the report: headless Chromium (driven over the DevTools protocol,
+tests/harness/chromium.py) opens the index and a scene page from the file system (offline) at
+a laptop's 1366 x 768. The pages' own self-check script reports whether every image loaded
+(document.title); the index must fit the screen's width, show the failures first and in the
+first screen, open a scene's passes on a click (their lazy thumbnails then load), and work
+without JavaScript. The reports are synthetic (tests/harness/synthetic_report.py), so this
+test does not depend on test order; a screenshot goes into the session's report folder
+(reports/browser-check.png)."""
 import re
 import shutil
-import subprocess
-from pathlib import Path
-from types import SimpleNamespace
 
-import numpy as np
 import pytest
 
-from reference.harness import options, report
-from reference.harness.compare import compare_pass
+from chromium import BrowserError, Chromium
+import synthetic_report
 
-CHROMIUM = "/usr/bin/chromium"
-FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync", "--no-first-run"]
-
-
-def chromium(tmp_path: Path, *args: str) -> str:
-    if not Path(CHROMIUM).exists():
-        pytest.fail(f"{CHROMIUM} not found: install Debian's chromium (see .ci/run) for the report check")
-    profile = tmp_path / "profile"
-    profile.mkdir(exist_ok=True)
-    run = subprocess.run([CHROMIUM, *FLAGS, f"--user-data-dir={profile}", *args],
-                         capture_output=True, text=True, timeout=120)
-    assert run.returncode == 0, run.stderr[-2000:]
-    return run.stdout
+WIDTH, HEIGHT = 1366, 768
+ROWS = """Array.from(document.querySelectorAll('details.scene')).map(d => {
+  const r = d.getBoundingClientRect();
+  return {scene: d.dataset.scene, group: +d.dataset.group, top: r.top, bottom: r.bottom,
+          shown: getComputedStyle(d).display !== 'none', open: d.open,
+          text: d.querySelector('summary').innerText}; })"""
+WIDTHS = "[document.documentElement.scrollWidth, document.documentElement.clientWidth]"
 
 
-def synthetic_report(out: Path) -> list[dict]:
-    rng = np.random.default_rng(3)
-    h, w = 48, 64
-    y, x = np.mgrid[0:h, 0:w]
-    obj = ((x - 32) ** 2 + (y - 24) ** 2 < 300).astype(np.int32)
-    n = np.zeros((h, w, 3), np.float32); n[..., 2] = -obj
-    gb = {"depth": np.where(obj > 0, 4.0, np.inf).astype(np.float32), "normal": n, "geo_normal": n,
-          "uv": np.zeros((h, w, 2), np.float32), "object_id": obj,
-          "triangle_id": obj - 1, "albedo": np.full((h, w, 3), 0.5, np.float32) * obj[..., None]}
-    records = []
-    for scene, shift in (("sphere_ok", 0.0), ("sphere_bad", 0.05)):
-        golden_img = rng.uniform(0.1, 0.9, (h, w, 3))
-        golden = SimpleNamespace(book=golden_img, gbuffer=gb)
-        impl = SimpleNamespace(color=golden_img + shift, gbuffer=gb)
-        for pass_name in ("gbuffer", "book"):
-            comp = compare_pass(pass_name, options.resolve({}, pass_name), impl, golden)
-            imgs, scale = report.write_comparison_images(comp, out, scene, pass_name)
-            records.append({"scene": scene, "pass": pass_name, "status": comp.status, "chapter": 15,
-                            "message": "", "metrics": comp.metrics, "gates": comp.gates,
-                            "params": {}, "images": imgs, "diff_scale": scale,
-                            "near_threshold": comp.near_threshold})
-    scenes = {s: {"fixture": f"tests/scenes/{s}.toml", "fixture_text": "[image]\nwidth = 64\n",
-                  "golden_meta": {"spp": 16}, "description": "synthetic", "chapter": 15}
-              for s in ("sphere_ok", "sphere_bad")}
-    report.write_report(out, records, [], {"finished": "now", "workers": 1, "timings": {}, "notes": []},
-                        scenes)
-    return records
+@pytest.fixture
+def browser():
+    try:
+        b = Chromium(WIDTH, HEIGHT)
+    except BrowserError as exc:
+        pytest.fail(f"{exc} (the report's browser check needs it)")
+    with b:
+        yield b
 
 
-def title(dom: str) -> str:
-    return re.search(r"<title>(.*?)</title>", dom, re.S).group(1)
+@pytest.fixture(scope="module")
+def report_dir(tmp_path_factory):
+    out = tmp_path_factory.mktemp("browser") / "report"
+    synthetic_report.build(out, 40)            # 4 failing scenes (2 new), 1 without a golden
+    return out
 
 
-def test_report_opens_offline_in_chromium(tmp_path, golden_report_dir):
-    out = tmp_path / "report"
-    records = synthetic_report(out)
-    index = chromium(tmp_path, "--virtual-time-budget=5000", "--dump-dom", (out / "index.html").as_uri())
-    n_thumbs = 3 * len(records)
-    assert f"[images-ok {n_thumbs}]" in title(index), title(index)
-    assert index.count('class="row"') == len(records)
-    assert 'data-status="fail"' in index and 'data-status="pass"' in index
+def fits(browser) -> None:
+    scroll, client = browser.js(WIDTHS)
+    assert scroll <= WIDTH and scroll <= client, f"horizontal scrolling: {scroll} px wide in a {client} px view"
 
-    page = chromium(tmp_path, "--virtual-time-budget=5000", "--dump-dom",
-                    (out / "scenes" / "sphere_bad.html").as_uri())
-    assert "[images-ok " in title(page) and "book fail" in title(page)
-    assert page.count('class="panel"') >= 2 * 6 and "flicker" in page
 
-    # the failures-only view hides every passing row
-    failures = chromium(tmp_path, "--virtual-time-budget=5000", "--dump-dom",
-                        (out / "index.html").as_uri() + "#failures")
-    rows = re.findall(r'<tr class="row" data-status="(\w+)"[^>]*?(style="display: none;")?>', failures)
-    assert rows and all((st == "pass") == bool(hidden) for st, hidden in rows)
+def open_row(browser, scene: str) -> None:
+    """Click a scene's row (on its worst-gate cell, not on the link), as a user would."""
+    box = browser.js(f"(() => {{ const r = document.querySelector('details.scene[data-scene=\"{scene}\"] "
+                     f"summary .gate').getBoundingClientRect(); return [r.x + r.width / 2, r.y + r.height / 2]; }})()")
+    browser.click(*box)
+    browser.until(f"document.querySelector('details.scene[data-scene=\"{scene}\"]').open")
+    browser.settle(0.2)
 
+
+def test_the_index_answers_what_failed_how_badly_since_when_in_the_first_screen(browser, report_dir,
+                                                                                 golden_report_dir, tmp_path):
+    browser.load((report_dir / "index.html").as_uri())
+    browser.settle(0.5)
+    assert re.search(r"\[images-ok \d+ lazy-waiting \d+\]$", browser.js("document.title")), browser.js("document.title")
+    fits(browser)
+    rows = browser.js(ROWS)
+    assert len(rows) == 40
+    assert [r["group"] for r in rows] == sorted(r["group"] for r in rows)        # failures first
+    failing = [r for r in rows if r["group"] == 0]
+    assert [r["scene"] for r in failing] == ["scene_00007", "scene_00037", "scene_00017", "scene_00027"]
+    assert all(r["bottom"] <= HEIGHT for r in failing), failing                   # the first screen
+    worse, bad = failing[0]["text"], failing[2]["text"]                           # worst first
+    assert re.search(r"book mean_abs_error 0\.2 / 0\.0002 \(1,000×\)", worse), worse
+    assert "new failure" in worse and "failing since 2026-12-10 09:00:00" in failing[1]["text"]
+    assert re.search(r"over_tolerance_fraction 1 / 0\.002 \(500×\)", bad), bad
+    # the first screen's thumbnails load; the rest wait (lazy)
+    browser.until("Array.from(document.querySelectorAll('img.mini')).filter(i => i.getBoundingClientRect().top < "
+                  "innerHeight).every(i => i.complete && i.naturalWidth > 0)")
+    loaded = browser.js("Array.from(document.images).filter(i => i.complete && i.naturalWidth).length")
+    assert 8 <= loaded < browser.js("document.images.length") / 4
+
+    # the details are one click away: the passes open, fit the width, and their thumbnails load
+    open_row(browser, "scene_00007")
+    state = browser.js("""(() => { const d = document.querySelector('details.scene[data-scene="scene_00007"]');
+      const t = d.querySelector('table.passes').getBoundingClientRect();
+      return {open: d.open, height: t.height, bottom: t.bottom,
+              rows: Array.from(d.querySelectorAll('tr.row')).map(r => r.dataset.status + ' ' + r.innerText.replace(/\\s+/g, ' ')),
+              pics: Array.from(d.querySelectorAll('img.thumb')).map(i => i.complete && i.naturalWidth > 0)}; })()""")
+    assert state["open"] and state["height"] > 100 and state["bottom"] <= HEIGHT, state
+    assert [r.split()[0] for r in state["rows"]] == ["pass", "fail"]
+    assert "newly failing" in state["rows"][1] and "mean_abs_error: 0.2 ≤ 0.0002" in state["rows"][1]
+    assert len(state["pics"]) == 6
+    browser.until("Array.from(document.querySelectorAll('details.scene[data-scene=scene_00007] img.thumb'))"
+                  ".every(i => i.complete && i.naturalWidth > 0)")
+    fits(browser)
+    assert "images-broken" not in browser.js("document.title")
     shot = tmp_path / "shot.png"
-    chromium(tmp_path, "--window-size=1400,1000", f"--screenshot={shot}", (out / "index.html").as_uri())
+    browser.screenshot(shot)
     assert shot.stat().st_size > 10_000
     golden_report_dir.mkdir(parents=True, exist_ok=True)
     shutil.copy(shot, golden_report_dir / "browser-check.png")
 
+    # sorting by a column header, and the failures-only view of index.html#failures
+    browser.js("document.querySelector('#scenes-head button[data-key=scene]').click()")
+    names = [r["scene"] for r in browser.js(ROWS)]
+    assert names == sorted(names)
+    browser.load("about:blank")
+    browser.load((report_dir / "index.html").as_uri() + "#failures")
+    rows = browser.js(ROWS)
+    assert browser.js("document.getElementById('failures-only').checked")
+    assert [r["scene"] for r in rows if r["shown"]] == [r["scene"] for r in rows if r["group"] < 2]
 
-def test_a_missing_image_is_reported_by_the_page(tmp_path):
+
+def test_the_index_works_without_javascript(browser, report_dir):
+    browser.scripts(False)
+    browser.load((report_dir / "index.html").as_uri())
+    fits(browser)
+    rows = browser.js(ROWS)
+    assert [r["group"] for r in rows] == sorted(r["group"] for r in rows) and rows[0]["bottom"] <= HEIGHT
+    open_row(browser, "scene_00017")
+    assert browser.js("document.querySelector('details.scene[data-scene=scene_00017]').open")
+    box = browser.js("(() => { const r = document.getElementById('failures-only').getBoundingClientRect(); "
+                     "return [r.x + r.width / 2, r.y + r.height / 2]; })()")
+    browser.click(*box)                                  # the filter is CSS: no script needed
+    browser.settle(0.2)
+    rows = browser.js(ROWS)
+    assert [r["scene"] for r in rows if r["shown"]] == [r["scene"] for r in rows if r["group"] < 2]
+    browser.load("about:blank")
+    browser.load((report_dir / "index.html").as_uri() + "#failures")     # the link, too
+    rows = browser.js(ROWS)
+    assert [r["scene"] for r in rows if r["shown"]] == [r["scene"] for r in rows if r["group"] < 2]
+
+
+def test_a_scene_page_opens_with_every_panel(browser, report_dir):
+    browser.load((report_dir / "scenes" / "scene_00007.html").as_uri())
+    title = browser.js("document.title")
+    assert "book fail" in title and re.search(r"\[images-ok \d+\]$", title), title
+    assert browser.js("document.querySelectorAll('.panel').length") >= 2 * 6
+    assert browser.js("document.body.innerText").count("flicker") == 2
+
+
+def test_a_missing_image_is_reported_by_the_page(browser, tmp_path):
     out = tmp_path / "report"
-    synthetic_report(out)
-    (out / "img" / "sphere_ok" / "book-diff.png").unlink()
-    index = chromium(tmp_path, "--virtual-time-budget=5000", "--dump-dom", (out / "index.html").as_uri())
-    assert "images-broken 1/" in title(index)
-    assert "failed to load" in index
+    synthetic_report.build(out, 12)
+    (out / "img" / "scene_00007" / "book-impl.png").unlink()     # the first row's thumbnail
+    (out / "img" / "scene_00000" / "gbuffer-diff.png").unlink()  # inside a closed row: lazy
+    browser.load((out / "index.html").as_uri())
+    browser.until("document.title.includes('[images-broken 1/')")
+    banner = browser.js("document.getElementById('broken-banner').innerText")
+    assert "failed to load" in banner and "scene_00007/book-impl.png" in banner
+    open_row(browser, "scene_00000")                               # its lazy pictures load now
+    browser.until("document.title.includes('[images-broken 2/')")
+    assert "scene_00000/gbuffer-diff.png" in browser.js("document.getElementById('broken-banner').innerText")
