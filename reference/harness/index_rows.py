@@ -7,7 +7,7 @@ the run history (:mod:`.history`). The ratio is ``1 - headroom`` = (value - best
 gate whose perfect value is 0), so > 1 fails and 2 means twice the allowed error. Rows come
 failures first (fail / error, then stale / missing, then passes), the worst ratio first,
 in pages of :data:`PAGE_SIZE` scenes (``index.html``, ``index-2.html``, ...), so the index
-loads as fast with 10,000 scenes as with 200.
+loads as fast with 10,000 scenes as with 100.
 """
 from __future__ import annotations
 
@@ -17,9 +17,10 @@ from . import history
 
 #: Worst first: a scene shows the first of these that any of its passes has.
 SEVERITY = ("error", "fail", "stale", "missing", "pass")
-#: Scenes per index page. A page of 200 rows loads in about the time of one of 30 in headless
-#: Chromium (tests/benchmarks/bench_report_index.py); one page of 10,000 took over a minute.
-PAGE_SIZE = 200
+#: Scenes per index page: the load time of a page grows faster than its rows (one page of
+#: 10,000 scenes took over a minute in headless Chromium, one of 200 0.7 s, one of 30 0.08 s on
+#: a loaded machine; tests/benchmarks/bench_report_index.py), so the index is paged.
+PAGE_SIZE = 100
 #: The index's groups, in order: 0 failing, 1 needs a golden, 2 passing.
 GROUP = {"error": 0, "fail": 0, "stale": 1, "missing": 1, "pass": 2}
 
