@@ -94,11 +94,14 @@ def main(argv=None) -> int:
         shutil.rmtree(work, ignore_errors=True)
     anchor = results[sizes[0]]
     load = os.getloadavg()[0]
+    writer = Path(report.__file__).resolve().parent
+    writer = (f"this checkout's `{writer.relative_to(ROOT)}`" if writer.is_relative_to(ROOT)
+              else "another checkout (first on PYTHONPATH)")
     lines = [
         "# Report index: size and load time in headless Chromium (`bench_report_index.py`)",
         "",
         f"{time.strftime('%Y-%m-%d %H:%M')}, {platform.node()}, load average {load:.1f} at the end; "
-        f"report writer imported from `{Path(report.__file__).parent}`. Ratios are against the "
+        f"report writer: {writer}. Ratios are against the "
         f"{sizes[0]}-scene anchor of this run; times are medians of {args.repeat} loads.",
         "",
         "| scenes | index pages | first page KB (x anchor) | all pages KB | pictures on the first page (loaded at once) "
