@@ -1,8 +1,8 @@
 """Report index benchmark (not collected by pytest): ``python tests/benchmarks/bench_report_index.py``.
 
 Builds synthetic harness reports of 30, 300 and 10,000 scenes (two passes each, one in ten
-failing; tests/harness/synthetic_report.py, written by the harness's own ``report.write_report``)
-and measures, in the same run and the same headless Chromium (tests/harness/chromium.py, at
+failing; tests/synthetic_report.py, written by the harness's own ``report.write_report``)
+and measures, in the same run and the same headless Chromium (tests/chromium.py, at
 1366 x 768), per size:
   * the size of ``index.html`` (the first page) and of all index pages, and the number of
     pictures on the first page;
@@ -31,9 +31,9 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "tests" / "harness"))
+sys.path.insert(0, str(ROOT / "tests"))     # tests/chromium.py, tests/synthetic_report.py
 
-import chromium  # noqa: E402  (tests/harness/chromium.py)
+import chromium  # noqa: E402
 import synthetic_report  # noqa: E402
 
 from reference.harness import report  # noqa: E402

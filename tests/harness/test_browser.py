@@ -1,9 +1,9 @@
 """Real-browser check of the report: headless Chromium (driven over the DevTools protocol,
-tests/harness/chromium.py) opens the index and a scene page from the file system (offline) at
+tests/chromium.py) opens the index and a scene page from the file system (offline) at
 a laptop's 1366 x 768. The pages' own self-check script reports whether every image loaded
 (document.title); the index must fit the screen's width, show the failures first and in the
 first screen, open a scene's passes on a click (their lazy thumbnails then load), and work
-without JavaScript. The reports are synthetic (tests/harness/synthetic_report.py), so this
+without JavaScript. The reports are synthetic (tests/synthetic_report.py), so this
 test does not depend on test order; a screenshot goes into the session's report folder
 (reports/browser-check.png)."""
 import re
