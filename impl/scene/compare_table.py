@@ -126,6 +126,10 @@ DEFAULT_PARAMS: dict[str, dict[str, Param]] = {
             1e-4, 0.0, 1.0, "variance of one sample",
             "floor on the golden's per-sample variance (Mitsuba's test_renders uses 1e-4), so "
             "zero-variance pixels do not turn float rounding into rejections"),
+        "bias_alpha": Param(
+            0.01, 1e-12, 0.5, "probability",
+            "false-failure rate of the bias gate: the bias counts when |bias| exceeds the "
+            "two-sided normal quantile at bias_alpha (2.58 at 0.01) times its standard error"),
         "tolerance": Param(
             2e-2, 0.0, 1.0, "linear RGB",
             "per-pixel tolerance of over_tolerance_fraction (informational for noisy goldens)"),
@@ -169,9 +173,11 @@ DEFAULT_GATES: dict[str, tuple[Gate, ...]] = {
              "pixels accepted by the Sidak-corrected z-test (Mitsuba requires 99.75 %; impl "
              "samples pixel centres while Mitsuba integrates the pixel, so silhouette and texel-"
              "edge pixels are rejected legitimately); measured worst 0.996; 2 % albedo: 0.83"),
-        Gate("bias_relative", "max", 5e-3, 0.0, "relative",
-             "|mean(impl - golden)| / mean(golden) over the image: systematic error that noise "
-             "could hide per pixel; measured worst 1.1e-3; a 2 % albedo change: 2e-2"),
+        Gate("bias_relative_significant", "max", 5e-3, 0.0, "relative",
+             "|mean(impl - golden)| / mean(golden) over the image (systematic error that noise "
+             "could hide per pixel), counted only where it is significant against the golden's "
+             "Monte Carlo noise (|bias_z| > the normal quantile at bias_alpha; else 0), so noise "
+             "alone fails it at rate <= bias_alpha; measured worst 3.8e-4; a 2 % albedo change: 2e-2"),
         Gate("ssim", "min", 0.9, 1.0, "SSIM",
              "mean SSIM against the noisy 256-spp mean, data_range max(1, golden max); "
              "measured worst 0.957 (noise, not structure)"),

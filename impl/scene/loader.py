@@ -20,6 +20,7 @@ from .limits import FIXTURE_BYTES, MAX_NESTING
 from .model import Scene
 from .objects import Context, parse_objects
 from .pbr_rules import check_lit_per_point, check_nothing_culled_in_view
+from .pbr_smooth import check_smooth_normals
 from .schema import Checker
 from .sections import (parse_ambient, parse_camera, parse_fog, parse_header, parse_image,
                        parse_light, parse_lighting, parse_pbr)
@@ -133,7 +134,8 @@ def check_pbr(ck: Checker, scene: Scene) -> None:
     model: no clamping, specular, fog, linear or missing distance attenuation, transparency,
     blend modes other than alpha (Mitsuba has no add / subtract / multiply frame buffer), alpha
     test, pattern, and no shadows (one convex object, since Mitsuba always traces shadows);
-    then lit per point and nothing culled in view (:mod:`impl.scene.pbr_rules`)."""
+    then lit per point and nothing culled in view (:mod:`impl.scene.pbr_rules`), and smooth
+    normals close enough to the facets (:mod:`impl.scene.pbr_smooth`)."""
     why = "Mitsuba's stock integrators cannot represent it"
     if scene.lighting.clamp:
         ck.fail("lighting.clamp", "clamp = false in a [pbr] scene", True,
@@ -168,6 +170,7 @@ def check_pbr(ck: Checker, scene: Scene) -> None:
                 "Mitsuba but not in the book's model.")
     check_lit_per_point(ck, scene)
     check_nothing_culled_in_view(ck, scene)
+    check_smooth_normals(ck, scene)
 
 
 def is_convex(positions: np.ndarray, indices: np.ndarray, rel_tol: float = 1e-6) -> bool:

@@ -270,10 +270,31 @@ def ztest_metrics(test: np.ndarray, mean: np.ndarray, variance: np.ndarray, spp:
     m = {"z_pass_fraction": float(accept.mean()), "z_max": float(z.max()),
          "z_mean": float(z.mean()), "z_critical": z_crit, "alpha_pixel": alpha_pixel,
          "bh_rejections": bh, "spp": int(spp), "dof": math.inf if dof is None else int(dof),
-         "bias": float(np.mean(diff)),
-         "bias_relative": abs(float(np.mean(diff))) / max(abs(gmean), 1e-12),
-         "bias_z": float(np.mean(diff) / max(math.sqrt(np.sum(se ** 2)) / n, 1e-30))}
+         **bias_metrics(float(np.mean(diff)), gmean, variance, spp, params["bias_alpha"])}
     return m, {"z": np.max(z, axis=-1) / z_crit}
+
+
+def bias_metrics(bias: float, golden_mean: float, variance: np.ndarray, spp: int, alpha: float) -> dict:
+    """The image-wide bias ``mean(impl - golden)`` against the Monte Carlo noise of the golden's
+    mean. Pixels are independent; the three channels of a pixel come from the same paths, so
+    the variance of their sum is bounded by ``(sum_c sigma_c)^2`` (Cauchy-Schwarz) and the
+    standard error of the mean over all n pixel-channels is ``sqrt(sum_px (sum_c sigma_c)^2 /
+    spp) / n`` (raw variance: the z-test's floor is for rounding, not noise). The bias is
+    *significant* when ``|bias| / se`` exceeds the two-sided normal quantile at ``alpha``;
+    ``bias_relative_significant`` is ``bias_relative`` then, else 0: a correct impl fails the
+    bias gate with probability <= alpha at any spp, and a scene fails it only where today's
+    ``bias_relative`` gate fails too (never looser)."""
+    from scipy import stats
+
+    sigma = np.sqrt(np.maximum(np.asarray(variance, np.float64), 0.0))
+    n = sigma.size
+    se = math.sqrt(float(np.sum(np.sum(sigma.reshape(-1, sigma.shape[-1]), axis=-1) ** 2)) / spp) / n
+    z = 0.0 if bias == 0.0 else (math.copysign(math.inf, bias) if se == 0.0 else bias / se)
+    z_crit = float(stats.norm.isf(alpha / 2))
+    relative = abs(bias) / max(abs(golden_mean), 1e-12)
+    return {"bias": bias, "bias_relative": relative, "bias_se_relative": se / max(abs(golden_mean), 1e-12),
+            "bias_z": z, "bias_z_critical": z_crit,
+            "bias_relative_significant": relative if abs(z) > z_crit else 0.0}
 
 
 # --------------------------------------------------------------------------- decisions

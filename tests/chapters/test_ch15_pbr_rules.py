@@ -103,9 +103,11 @@ def test_what_matches_mitsuba_is_accepted(tmp_path, objects, lights, camera):
 
 
 def test_lights_without_the_diffuse_term_do_not_count(tmp_path):
-    """terms = ["ambient"]: a point light contributes nothing, so Gouraud is exact."""
+    """terms = ["ambient"]: a point light contributes nothing, so Gouraud is exact. (The sphere
+    is fine enough for the ambient sliver rule of pbr_smooth, which an 8-ring one breaks.)"""
     path = tmp_path / "ambient_terms.toml"
-    path.write_text(HEAD.replace("clamp = false\n", 'clamp = false\nterms = ["ambient"]\n') + CAMERA + SPHERE
+    fine = SPHERE.replace("rings = 8, segments = 16", "rings = 32, segments = 64")
+    path.write_text(HEAD.replace("clamp = false\n", 'clamp = false\nterms = ["ambient"]\n') + CAMERA + fine
                     + 'shading = "gouraud"\n' + POINT + '[ambient]\ncolor = [0.5, 0.5, 0.5]\n')
     assert load_scene(path).objects[0].shading == "gouraud"
 

@@ -124,7 +124,7 @@ def ztest_trial(rng, h, w, spp, var, shift_se=0.0, alpha=0.05):
     truth = rng.uniform(0.2, 0.8, (h, w, 3))
     se = np.sqrt(var / spp)
     golden_mean = truth + rng.normal(0.0, se, truth.shape)
-    params = {"alpha": alpha, "variance_floor": 0.0}
+    params = {"alpha": alpha, "variance_floor": 0.0, "bias_alpha": 0.01}
     return ztest_metrics(truth + shift_se * se, golden_mean, np.full(truth.shape, var), spp, params)[0]
 
 
@@ -146,7 +146,7 @@ def test_ztest_rejects_bias_and_reports_it():
 
 def test_ztest_variance_floor_and_spp():
     mean = np.full((4, 4, 3), 0.5)
-    params = {"alpha": 0.01, "variance_floor": 1e-4}
+    params = {"alpha": 0.01, "variance_floor": 1e-4, "bias_alpha": 0.01}
     # zero golden variance: the floor makes a 1e-6 difference harmless (z = 1e-6 / sqrt(1e-4/16))
     m, _ = ztest_metrics(mean + 1e-6, mean, np.zeros_like(mean), 16, params)
     assert m["z_pass_fraction"] == 1.0 and m["z_max"] == pytest.approx(1e-6 / math.sqrt(1e-4 / 16))

@@ -124,7 +124,7 @@ def test_pbr_pass_is_a_z_test_against_the_golden_variance(project):
     res = pytester.runpytest_inprocess("-k", "pbr")
     res.assert_outcomes(passed=1, failed=1)
     # a 4 % brightness error hides under the per-pixel noise (z < 1) but not under the bias bound
-    res.stdout.fnmatch_lines(["*biased ?pbr?: FAIL against its golden*", "*bias_relative = *"])
+    res.stdout.fnmatch_lines(["*biased ?pbr?: FAIL against its golden*", "*bias_relative_significant = *"])
     pbr = {r["scene"]: r for r in results(pytester)["comparisons"]}
     assert pbr["lambert"]["metrics"]["spp"] == 64 and pbr["lambert"]["metrics"]["dof"] == 7
     assert pbr["lambert"]["metrics"]["z_pass_fraction"] == 1.0

@@ -115,6 +115,23 @@ def test_only_pbr_rules_in_pbr_scenes(assets):
     assert n >= 10
 
 
+def test_pbr_draws_keep_to_the_smooth_normal_rule(assets):
+    """Every [pbr] draw passes the loader's smooth-normal rule (impl.scene.pbr_smooth): the
+    curved meshes the generator keeps smooth are fine enough for their framing and lights."""
+    from impl.scene.pbr_smooth import MAX_BAND_FRACTION, MAX_BIAS, predict
+    smooth = 0
+    for k in range(300):
+        doc = draw_fixture(12, k)
+        if "pbr" not in doc:
+            continue
+        scene = _load(doc, assets, f"pbr_smooth_{k}")        # refused draws raise SceneError here
+        pred = predict(scene)
+        if pred is not None and pred.max_angle_deg > 0.1:
+            smooth += 1
+            assert pred.band_fraction <= MAX_BAND_FRACTION and pred.bias <= MAX_BIAS
+    assert smooth >= 10                                     # 13 of the 34 [pbr] draws
+
+
 def test_to_toml_round_trips_through_tomllib():
     doc = {"scene": {"chapter": 15, "description": 'quote " and \\ backslash'},
            "camera": {"position": [0, 0.5, -4.25], "orientation": {"heading": 10.5, "pitch": -3.0}},
