@@ -324,6 +324,14 @@ def mirrored_handedness(scene):
                                lights=tuple(light(lt) for lt in scene.lights))
 
 
+def light_2_percent(scene):
+    """The first light 2 % brighter (on a noisy path-traced golden: the noise-aware bias gate
+    must still see it)."""
+    first = scene.lights[0]
+    return dataclasses.replace(scene, lights=(dataclasses.replace(first, color=first.color * 1.02),)
+                               + scene.lights[1:])
+
+
 def flipped_v(scene):
     def flipped(o):
         return o if o.uvs is None else dataclasses.replace(o, uvs=o.uvs * [1.0, -1.0] + [0.0, 1.0])
@@ -350,7 +358,8 @@ def depth_order_swapped(scene):
 
 CONTROLS = {"camera shift 1 px": camera_shift_1px, "albedo +2 %": albedo_2_percent,
             "missing light": missing_light, "mirrored handedness": mirrored_handedness,
-            "flipped v": flipped_v, "depth order swapped": depth_order_swapped}
+            "flipped v": flipped_v, "depth order swapped": depth_order_swapped,
+            "light +2 %": light_2_percent}
 
 #: fixture -> control -> the passes that must reject it
 CASES = {
@@ -364,6 +373,9 @@ CASES = {
     "ch15_pbr_sphere_directional": {
         "camera shift 1 px": ("gbuffer", "book", "pbr"), "albedo +2 %": ("gbuffer", "book", "pbr"),
         "missing light": ("book", "pbr"), "mirrored handedness": ("gbuffer", "book", "pbr")},
+    # noisy goldens (path, constant emitter): the bias gate counts only a significant bias
+    "ch15_pbr_icosphere_point_ambient": {"albedo +2 %": ("book", "pbr"), "light +2 %": ("book", "pbr")},
+    "ch15_pbr_ambient_box": {"albedo +2 %": ("book", "pbr")},
     "ch15_tie_depth_order": {"depth order swapped": ("gbuffer", "book")},
     "ch15_depth_interpenetration": {"depth order swapped": ("gbuffer", "book")},
     "ch15_tie_room_corner": {

@@ -173,6 +173,9 @@ def check_pbr(ck: Checker, scene: Scene) -> None:
     check_smooth_normals(ck, scene)
 
 
+CONVEX_BATCH = 1 << 22      # vertex-face heights per batch in is_convex (32 MB, not V x F at once)
+
+
 def is_convex(positions: np.ndarray, indices: np.ndarray, rel_tol: float = 1e-6) -> bool:
     """True when no vertex lies in front of any face plane (front = the face normal side):
     the surface then bounds a convex region and cannot shadow itself (affine maps keep this)."""
@@ -181,9 +184,13 @@ def is_convex(positions: np.ndarray, indices: np.ndarray, rel_tol: float = 1e-6)
     area = np.linalg.norm(n, axis=1)
     keep = area > 1e-12 * max(area.max(initial=0.0), 1e-300)
     n = n[keep] / area[keep, None]
-    height = positions @ n.T - np.einsum("ij,ij->i", p0[keep], n)[None, :]
+    offset = np.einsum("ij,ij->i", p0[keep], n)
     extent = float(np.ptp(positions, axis=0).max()) if len(positions) else 0.0
-    return bool(height.max(initial=0.0) <= rel_tol * max(extent, 1e-300))
+    step = max(1, CONVEX_BATCH // max(len(positions), 1))     # V x step heights at a time
+    for s in range(0, len(n), step):
+        if (positions @ n[s:s + step].T - offset[s:s + step]).max(initial=0.0) > rel_tol * max(extent, 1e-300):
+            return False
+    return True
 
 
 def list_fixtures(root: str | Path = DEFAULT_ROOT) -> list[Path]:

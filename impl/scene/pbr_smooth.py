@@ -33,8 +33,9 @@ from impl.math.quaternion import to_matrix
 MAX_BAND_FRACTION = 5e-3    # of the image's pixels: half the 1 % that z_pass_fraction allows
 MAX_BIAS = 2.5e-3           # half the 5e-3 bias gate (the other halves: noise, other causes)
 VISIBLE_DIFFERENCE = 1e-3   # a band sample counts when the book is brighter by this (any channel)
-GRID = 8                    # GRID^2 samples per triangle (GRID = 3 above CHUNK triangles)
-CHUNK = 20000
+GRID = 8                    # GRID^2 samples per visible triangle (3^2 above FINE_LIMIT of them)
+FINE_LIMIT = 20000
+CHUNK = 4096                # triangles per batch (bounds the memory to ~100 MB)
 
 
 @dataclass(frozen=True)
@@ -140,7 +141,7 @@ def predict(scene, obj=None) -> Prediction | None:
     if obj.material.texture is not None:
         albedo = albedo * np.asarray(obj.material.texture.texels, np.float64)[..., :3].mean(axis=(0, 1))
     tri = [p0[keep], p1[keep], p2[keep]]
-    grid = _grid(GRID if len(n_f) <= CHUNK else 3)
+    grid = _grid(GRID if len(n_f) <= FINE_LIMIT else 3)
     b = np.column_stack([1 - grid.sum(1), grid])                               # (K, 3)
     covered = book_sum = mi_sum = band = lune = 0.0
     for s in range(0, len(n_f), CHUNK):

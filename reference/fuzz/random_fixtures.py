@@ -503,7 +503,8 @@ def draw_pbr_object(d: Draw, focus) -> tuple[dict, float]:
     if kind in ("sphere", "icosphere", "cylinder", "cone"):
         # Mitsuba blocks light below a facet's plane even where the interpolated normal faces
         # it (terminator facets go black, the ambient hemisphere loses a sliver on every facet);
-        # the book's model does not. Keep shading normals close to the facet normals.
+        # the book's model does not. Keep shading normals close to the facet normals (within
+        # the loader's rule, impl.scene.pbr_smooth; test_fuzz_generator checks every draw).
         if d.chance(0.5):
             obj["normals"] = "none"
         elif kind == "icosphere":
@@ -517,8 +518,9 @@ def draw_pbr_object(d: Draw, focus) -> tuple[dict, float]:
     return obj, radius
 
 
-#: [pbr] samples per pixel: the bias gate (5e-3 of the mean) is at the noise level of 256 spp
-#: on scenes with two lights (Mitsuba picks one emitter per sample) and little coverage; with
+#: [pbr] samples per pixel: on scenes with two lights (Mitsuba picks one emitter per sample) and
+#: little coverage the golden's mean is noisy at 256 spp (the bias gate counts only a bias
+#: significant against that noise, but detects a small one better with more samples); with
 #: the object filling 25-70 % of the width, 512 spp kept the bias <= 2.1e-3 (16 scenes, 128x96)
 PBR_SPP = (512,)
 

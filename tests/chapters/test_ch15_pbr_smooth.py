@@ -146,3 +146,19 @@ def test_a_part_outside_the_image_does_not_count(unchecked):
     aside = predict(unchecked(sphere(13, "position = [1.9, 0, 0]\n") + SIDE, CAMERA))
     assert 0 < aside.band_fraction < near.band_fraction
     assert np.isfinite(aside.bias)
+
+
+def test_convexity_is_checked_in_batches_over_every_face(monkeypatch):
+    """The loader's is_convex holds V x batch heights at a time (a 128 x 256 sphere's V x F
+    would be 17 GB): with one face per batch, a dent in the last face is still found."""
+    from impl.mesh import GENERATORS
+    mesh = GENERATORS["sphere"](radius=1.0, rings=6, segments=12)
+    monkeypatch.setattr(loader, "CONVEX_BATCH", len(mesh.positions))       # one face per batch
+    assert loader.is_convex(mesh.positions, mesh.indices)
+    v = mesh.indices[-1, 0]
+    dented = mesh.positions.copy()
+    dented[v] *= 0.7                            # pulled inwards: only its own faces see it
+    has_v = (mesh.indices == v).any(axis=1)
+    last = np.concatenate([mesh.indices[~has_v], mesh.indices[has_v]])     # ... in the last batches
+    assert not loader.is_convex(dented, last)
+    assert loader.is_convex(dented, mesh.indices[~has_v])
