@@ -2,7 +2,8 @@
 evaluated in numpy on surface points -- written from the book and the impl/__init__.py conventions,
 independently of ``impl.render``.
 
-c = sum_j i_j·cone_j·(max(n·l_j, 0)·s_diff (*) m_diff + spec_j·s_spec (*) m_spec) + g_amb (*) m_diff,
+c = sum_j i_j·cone_j·(max(n·l_j, 0)·s_diff (*) m_diff + spec_j·s_spec (*) m_spec) + g_amb (*) m_diff
+(cone_j: a round spot's cone or a rectangular spot's pyramid factor, 15.4.2),
 spec_j = max(n·h, 0)^m_gls (Blinn, eq. 15.9-15.10) or max(v·r, 0)^m_gls (Phong, eq. 15.8),
 with no n·l > 0 condition on the specular term (eq. 15.13-15.14 have none; only diffuse is
 clamped by max(n·l, 0)); fog (eq. 15.15) c += f(d)·(g_fog - c); clamp to [0, 1] last.
@@ -44,6 +45,28 @@ def spot_cone(light, to_point: np.ndarray) -> np.ndarray:
     return np.clip((fall - theta) / (fall - hot), 0.0, 1.0)
 
 
+def spot_pyramid(light, to_point: np.ndarray) -> np.ndarray:
+    """A rectangular spot (15.4.2): the light frame's forward is its direction, its right
+    up x forward and its up forward x right (the book's left-handed camera frame); each of the
+    angles atan(right/forward), atan(up/forward) of the direction to the point, in degrees, ramps
+    from 1 at that axis's hotspot to 0 at its falloff, and the factor is the smaller ramp (the
+    pyramid spot of tests/scenes/README.md). Behind the light (forward <= 0) it is 0."""
+    p = light.pyramid
+    fwd = np.asarray(light.direction, np.float64)
+    fwd = fwd / np.linalg.norm(fwd)
+    right = _unit(np.cross(np.asarray(p.up, np.float64), fwd))
+    up = np.cross(fwd, right)
+    u = _unit(to_point)
+    along, across, upward = _dot(u, fwd), _dot(u, right), _dot(u, up)
+    ahead = along > 0
+    safe = np.where(ahead, along, 1.0)
+    ramps = []
+    for offset, hot, fall in ((across, p.hotspot_x, p.falloff_x), (upward, p.hotspot_y, p.falloff_y)):
+        theta = np.degrees(np.arctan(np.abs(offset) / safe))
+        ramps.append(np.clip((float(fall) - theta) / (float(fall) - float(hot)), 0.0, 1.0))
+    return np.where(ahead, np.minimum(*ramps), 0.0)
+
+
 def light_sums(scene, p: np.ndarray, n: np.ndarray, shininess: float):
     """(Σ i·cone·max(n·l,0)·s_diff, Σ i·cone·spec·s_spec) at points p with unit normals n."""
     eye = np.asarray(scene.camera.position, np.float64)
@@ -60,7 +83,9 @@ def light_sums(scene, p: np.ndarray, n: np.ndarray, shininess: float):
             l = _unit(to_light)
             a = light.attenuation
             weight = attenuation(a.model, a.d_min, a.d_max, dist)
-            if light.type == "spot":
+            if light.type == "spot" and light.pyramid is not None:
+                weight = weight * spot_pyramid(light, -to_light)
+            elif light.type == "spot":
                 weight = weight * spot_cone(light, -to_light)
             elif light.type != "point":
                 raise ValueError(f"light type: expected directional, point or spot, got {light.type!r}")

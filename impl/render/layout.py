@@ -27,6 +27,7 @@ SHADING_MODES = {"flat": FLAT, "gouraud": GOURAUD, "phong": PHONG}
 #: light types and distance attenuation models (15.4.6-15.4.7)
 LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT = 0, 1, 2
 LIGHT_TYPES = {"directional": LIGHT_DIRECTIONAL, "point": LIGHT_POINT, "spot": LIGHT_SPOT}
+LIGHT_SPOT_PYRAMID = 3       # a spot with shape = "pyramid" (15.4.2)
 ATTENUATION_NONE, ATTENUATION_LINEAR, ATTENUATION_INVERSE_SQUARE = 0, 1, 2
 ATTENUATION_MODELS = {"none": ATTENUATION_NONE, "linear": ATTENUATION_LINEAR,
                       "inverse_square": ATTENUATION_INVERSE_SQUARE}
@@ -52,7 +53,10 @@ OBJ_FLOAT_COLUMNS = 9        # O_DIFFUSE and O_SPECULAR are RGB triples
 # -- light rows (float64 (L, LIGHT_COLUMNS)) ----------------------------------------------------
 L_TYPE, L_COLOR, L_SPECULAR, L_POSITION, L_DIRECTION = 0, 1, 4, 7, 10   # triples from L_COLOR on
 L_ATTENUATION, L_D_MIN, L_D_MAX, L_HOTSPOT, L_FALLOFF = 13, 14, 15, 16, 17   # angles in radians
-LIGHT_COLUMNS = 18
+# a pyramid spot: L_HOTSPOT / L_FALLOFF hold its x half-angles, then the light frame's unit x and
+# y axes (triples) and its y half-angles
+L_AXIS_X, L_AXIS_Y, L_HOTSPOT_Y, L_FALLOFF_Y = 18, 21, 24, 25
+LIGHT_COLUMNS = 26
 
 # -- the frame vector (float64 (FRAME_SIZE,)) ---------------------------------------------------
 # eye(3) forward(3) ambient(3) fog colour(3) fog d_min, d_max, fog mode (FOG_*), specular model

@@ -10,7 +10,8 @@ term has no n.l > 0 condition (only diffuse is clamped by max(n.l, 0)): a surfac
 behind at a grazing angle can still show a highlight (fixture ch15_specular_backlit). Attenuation
 (15.4.7) is linear between d_min and d_max, inverse-square or none, for point and spot lights;
 directional lights never attenuate; the spot cone factor is linear in angle from the hotspot to
-the falloff. Fog (eq. 15.15) blends ``c + f (g_fog - c)``.
+the falloff, a rectangular (pyramid) spot's (15.4.2) the smaller of its two per-axis ramps
+(:func:`spot_pyramid`). Fog (eq. 15.15) blends ``c + f (g_fog - c)``.
 
 Lights are packed as rows of ``LIGHT_COLUMNS`` floats (columns ``L_*``), the frame's constants
 as ``F_*`` indices into one float64 vector (both defined in :mod:`impl.render.layout`), so all
@@ -27,8 +28,9 @@ from impl.render.layout import (ATTENUATION_INVERSE_SQUARE, ATTENUATION_LINEAR, 
                                 F_AMB, F_AMB_ON, F_BACKGROUND, F_CLAMP, F_DIFF_ON, F_EYE, F_FOG,
                                 F_FOG_MAX, F_FOG_MIN, F_FOG_MODE, F_FWD, F_SPEC_MODEL, F_SPEC_ON,
                                 FOG_DEPTH, FOG_OFF, FOG_RADIAL, FRAME_SIZE, L_ATTENUATION, L_COLOR,
-                                L_D_MAX, L_D_MIN, L_DIRECTION, L_FALLOFF, L_HOTSPOT, L_POSITION,
-                                L_SPECULAR, L_TYPE, LIGHT_COLUMNS, LIGHT_DIRECTIONAL, LIGHT_SPOT,
+                                L_AXIS_X, L_AXIS_Y, L_D_MAX, L_D_MIN, L_DIRECTION, L_FALLOFF,
+                                L_FALLOFF_Y, L_HOTSPOT, L_HOTSPOT_Y, L_POSITION, L_SPECULAR, L_TYPE,
+                                LIGHT_COLUMNS, LIGHT_DIRECTIONAL, LIGHT_SPOT, LIGHT_SPOT_PYRAMID,
                                 LIGHT_TYPES, SPECULAR_BLINN, SPECULAR_PHONG)
 from impl.render.threads import worth_threads
 
@@ -65,7 +67,21 @@ def pack_lights(lights) -> np.ndarray:
         row[L_ATTENUATION] = ATTENUATION_MODELS[light.attenuation.model]
         row[L_D_MIN], row[L_D_MAX] = light.attenuation.d_min, light.attenuation.d_max
         row[L_HOTSPOT], row[L_FALLOFF] = math.radians(light.hotspot), math.radians(light.falloff)
+        if light.pyramid is not None:
+            pack_pyramid(row, light.pyramid)
     return rows
+
+
+def pack_pyramid(row, pyramid) -> None:
+    """A rectangular spot's row (15.4.2): the light frame x = normalise(up x z), y = z x x with
+    z = the direction (left-handed, as the camera's), and its half-angles in radians."""
+    z = row[L_DIRECTION:L_DIRECTION + 3]
+    x = np.cross(pyramid.up, z)
+    x /= np.linalg.norm(x)
+    row[L_TYPE] = LIGHT_SPOT_PYRAMID
+    row[L_AXIS_X:L_AXIS_X + 3], row[L_AXIS_Y:L_AXIS_Y + 3] = x, np.cross(z, x)
+    row[L_HOTSPOT], row[L_FALLOFF] = math.radians(pyramid.hotspot_x), math.radians(pyramid.falloff_x)
+    row[L_HOTSPOT_Y], row[L_FALLOFF_Y] = math.radians(pyramid.hotspot_y), math.radians(pyramid.falloff_y)
 
 
 def pack_frame(scene, eye, forward) -> np.ndarray:
@@ -102,15 +118,34 @@ def fog_density(d, d_min, d_max):
 
 
 @njit(cache=True, error_model="numpy")
-def spot_cone(cos_theta, hotspot, falloff):
-    """Cone factor of a spot light: 1 inside the hotspot angle, 0 beyond the falloff angle,
-    linear in the angle between (Mitsuba's spot emitter)."""
-    theta = math.acos(min(1.0, max(-1.0, cos_theta)))
+def angle_ramp(theta, hotspot, falloff):
+    """1 at theta <= hotspot, 0 at theta >= falloff, linear in the angle between (radians)."""
     if theta <= hotspot:
         return 1.0
     if theta >= falloff:
         return 0.0
     return (falloff - theta) / (falloff - hotspot)
+
+
+@njit(cache=True, error_model="numpy")
+def spot_cone(cos_theta, hotspot, falloff):
+    """Cone factor of a spot light: 1 inside the hotspot angle, 0 beyond the falloff angle,
+    linear in the angle between (Mitsuba's spot emitter)."""
+    return angle_ramp(math.acos(min(1.0, max(-1.0, cos_theta))), hotspot, falloff)
+
+
+@njit(cache=True, error_model="numpy")
+def spot_pyramid(ux, uy, uz, lights, j):
+    """Pyramid factor of the rectangular spot ``lights[j]`` (15.4.2) for the unit vector u from
+    the light to the point: with a, b, c = u's components on the light's x, y and z axes, the
+    horizontal angle atan2(|a|, c) ramps from the x hotspot to the x falloff, the vertical
+    atan2(|b|, c) from the y hotspot to the y falloff (points behind the light, c <= 0, have
+    angles >= 90 degrees: dark), and the smaller ramp wins (see impl.scene.SpotPyramid)."""
+    a = ux * lights[j, L_AXIS_X] + uy * lights[j, L_AXIS_X + 1] + uz * lights[j, L_AXIS_X + 2]
+    b = ux * lights[j, L_AXIS_Y] + uy * lights[j, L_AXIS_Y + 1] + uz * lights[j, L_AXIS_Y + 2]
+    c = ux * lights[j, L_DIRECTION] + uy * lights[j, L_DIRECTION + 1] + uz * lights[j, L_DIRECTION + 2]
+    return min(angle_ramp(math.atan2(abs(a), c), lights[j, L_HOTSPOT], lights[j, L_FALLOFF]),
+               angle_ramp(math.atan2(abs(b), c), lights[j, L_HOTSPOT_Y], lights[j, L_FALLOFF_Y]))
 
 
 @njit(cache=True, error_model="numpy")
@@ -145,6 +180,8 @@ def lighting(px, py, pz, nx, ny, nz, shininess, lights, frame, out_diff, out_spe
                 cos_t = -(lx * lights[j, L_DIRECTION] + ly * lights[j, L_DIRECTION + 1]
                           + lz * lights[j, L_DIRECTION + 2])
                 intensity *= spot_cone(cos_t, lights[j, L_HOTSPOT], lights[j, L_FALLOFF])
+            elif kind == LIGHT_SPOT_PYRAMID:
+                intensity *= spot_pyramid(-lx, -ly, -lz, lights, j)
         ndotl = nx * lx + ny * ly + nz * lz
         if intensity == 0.0:
             continue

@@ -9,7 +9,7 @@ tables in :mod:`impl.scene.visibility_table` and :mod:`impl.scene.compare_table`
 from .errors import SceneError
 from .loader import list_fixtures, load_scene, read_document
 from .model import (BARYCENTRIC_COLOURS, Attenuation, BarycentricPattern, Camera, Fog, Image, Light,
-                    Lighting, Material, Object, Pbr, Scene, Texture)
+                    Lighting, Material, Object, Pbr, Scene, SpotPyramid, Texture)
 
 __all__ = ["BARYCENTRIC_COLOURS", "Attenuation", "BarycentricPattern", "Camera", "Fog", "Image", "Light", "Lighting", "Material", "Object",
-           "Pbr", "Scene", "SceneError", "Texture", "list_fixtures", "load_scene", "read_document"]
+           "Pbr", "Scene", "SceneError", "SpotPyramid", "Texture", "list_fixtures", "load_scene", "read_document"]

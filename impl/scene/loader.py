@@ -145,6 +145,10 @@ def check_pbr(ck: Checker, scene: Scene) -> None:
         ck.fail("fog", "no [fog] in a [pbr] scene", "a [fog] table",
                 f"Remove [fog] or [pbr]: {why} (no fog).", described=True)
     for k, light in enumerate(scene.lights):
+        if light.pyramid is not None:
+            ck.fail(f"lights[{k}].shape", 'shape = "cone" in a [pbr] scene', "pyramid",
+                    f"Mitsuba's spot emitter is round (a cone); {why} as a rectangular spot. Use a "
+                    "cone spot, or drop [pbr] (the book pass still checks the pyramid).")
         if light.type != "directional" and light.attenuation.model != "inverse_square":
             ck.fail(f"lights[{k}].attenuation.model", 'model = "inverse_square" in a [pbr] scene',
                     light.attenuation.model,

@@ -164,13 +164,35 @@ class Attenuation:
 
 
 @dataclass(frozen=True)
+class SpotPyramid:
+    """A rectangular spot light (15.4.2: "a pyramid rather than a cone", as a projector's).
+
+    The light's frame: z = the spot's unit ``direction``, x = normalise(up x z) and y = z x x
+    (left-handed, as the camera's right and up, 15.2). A point seen from the light along the unit
+    vector u has the horizontal angle atan2(|u.x|, u.z) and the vertical angle atan2(|u.y|, u.z);
+    the pyramid's faces are where they equal ``falloff_x`` / ``falloff_y`` (half-angles in
+    degrees, like the cone's ``falloff``). The book gives no angular falloff formula for either
+    spot; as the cone's factor is linear in angle from the hotspot to the falloff cone, the
+    pyramid's is linear in angle from the hotspot pyramid to the falloff pyramid on each axis, and
+    the smaller of the two: ``min(ramp(theta_x; hotspot_x, falloff_x), ramp(theta_y; hotspot_y,
+    falloff_y))``, ramp = 1 up to the hotspot, 0 from the falloff. Its level sets are nested
+    pyramids, as the cone's are nested cones."""
+    up: np.ndarray                    # (3,) unit, not parallel to direction: the footprint's +y side
+    hotspot_x: float
+    falloff_x: float
+    hotspot_y: float
+    falloff_y: float
+
+
+@dataclass(frozen=True)
 class Light:
     """[[lights]]: ``color`` is s_diff, ``specular`` is s_spec (defaults to color).
 
     ``direction`` is the direction the light *travels* (from the light into the scene) for
-    directional and spot lights. ``hotspot`` / ``falloff`` are spot half-angles from the
-    axis in degrees; the cone factor is 1 inside the hotspot, 0 beyond the falloff and
-    linear in angle between (as Mitsuba's spot emitter).
+    directional and spot lights. ``hotspot`` / ``falloff`` are a round spot's half-angles from
+    the axis in degrees; the cone factor is 1 inside the hotspot, 0 beyond the falloff and
+    linear in angle between (as Mitsuba's spot emitter). A rectangular spot (``shape =
+    "pyramid"``) has ``pyramid`` set instead (:class:`SpotPyramid`); hotspot and falloff are 0.
     """
     type: LightType
     color: np.ndarray                 # (3,)
@@ -180,6 +202,7 @@ class Light:
     attenuation: Attenuation = field(default_factory=Attenuation)
     hotspot: float = 0.0
     falloff: float = 0.0
+    pyramid: SpotPyramid | None = field(default=None, metadata=HASHED_UNLESS_DEFAULT)
 
 
 @dataclass(frozen=True)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .model import Attenuation, Camera, Fog, Image, Light, Lighting, Pbr
+from .model import Attenuation, Camera, Fog, Image, Light, Lighting, Pbr, SpotPyramid
 from .limits import MAX_RESOLUTION, MAX_SAMPLES, MAX_SSAA
 from .schema import Checker
 
@@ -126,19 +126,31 @@ def parse_fog(ck: Checker, table: dict) -> Fog:
     return Fog(color, d_min, d_max, distance)
 
 
+SPOT_CONE_KEYS = ("hotspot", "falloff")
+SPOT_PYRAMID_KEYS = ("up", "hotspot_x", "falloff_x", "hotspot_y", "falloff_y")
+
+
 def parse_light(ck: Checker, key: str, table: dict) -> Light:
-    """One [[lights]] entry (15.4.7-15.4.8): directional, point or spot (linear in angle)."""
+    """One [[lights]] entry (15.4.7-15.4.8): directional, point or spot (linear in angle); a
+    spot is round (``shape = "cone"``, the default) or rectangular (``"pyramid"``, 15.4.2)."""
     t = ck.table(key, table, {"type", "color", "specular", "direction", "position", "target",
-                              "attenuation", "hotspot", "falloff"})
+                              "attenuation", "shape", *SPOT_CONE_KEYS, *SPOT_PYRAMID_KEYS})
     kind = ck.choice(f"{key}.type", ck.require(t, key, "type", '"directional" | "point" | "spot"',
                                                'Add type = "directional", "point" or "spot".'),
                      ("directional", "point", "spot"))
+    shape = ck.choice(f"{key}.shape", t.get("shape", "cone"), ("cone", "pyramid")) if kind == "spot" else ""
     allowed = {"directional": {"direction"}, "point": {"position", "attenuation"},
-               "spot": {"position", "direction", "target", "attenuation", "hotspot", "falloff"}}[kind]
-    for name in ("direction", "position", "target", "attenuation", "hotspot", "falloff"):
+               "spot": {"position", "direction", "target", "attenuation", "shape",
+                        *(SPOT_PYRAMID_KEYS if shape == "pyramid" else SPOT_CONE_KEYS)}}[kind]
+    for name in ("direction", "position", "target", "attenuation", "shape", *SPOT_CONE_KEYS,
+                 *SPOT_PYRAMID_KEYS):
         if name in t and name not in allowed:
-            ck.fail(f"{key}.{name}", f"no {name} on a {kind} light", t[name],
-                    f"Remove {name}; a {kind} light uses {', '.join(sorted(allowed))}.")
+            what = f'a spot light of shape = "{shape}"' if kind == "spot" else f"a {kind} light"
+            other = {"cone": "pyramid", "pyramid": "cone"}.get(shape)
+            switch = (f' (or set shape = "{other}")' if other and name not in allowed
+                      and name in (SPOT_PYRAMID_KEYS if other == "pyramid" else SPOT_CONE_KEYS) else "")
+            ck.fail(f"{key}.{name}", f"no {name} on {what}", t[name],
+                    f"Remove {name}{switch}; {what} uses {', '.join(sorted(allowed))}.")
     color = ck.color(f"{key}.color", t.get("color", [1.0, 1.0, 1.0]))
     specular = ck.color(f"{key}.specular", t["specular"]) if "specular" in t else color.copy()
     position = direction = None
@@ -163,15 +175,44 @@ def parse_light(ck: Checker, key: str, table: dict) -> Light:
             direction = aim / np.linalg.norm(aim)
     attenuation = parse_attenuation(ck, f"{key}.attenuation", t.get("attenuation", {}))
     hotspot = falloff = 0.0
-    if kind == "spot":
-        falloff = ck.number(f"{key}.falloff", ck.require(t, key, "falloff", "an angle in (0, 90)",
-                            "Add falloff, the half-angle in degrees where the cone ends."),
-                            lo=0, hi=90, lo_open=True, hi_open=True)
-        hotspot = ck.number(f"{key}.hotspot", t.get("hotspot", 0.0), lo=0)
-        if hotspot >= falloff:
-            ck.fail(f"{key}.hotspot", f"an angle in [0, falloff = {falloff:g})", t["hotspot"],
-                    "The full-intensity cone must be narrower than the falloff cone.")
-    return Light(kind, color, specular, position, direction, attenuation, hotspot, falloff)
+    pyramid = None
+    if shape == "cone":
+        hotspot, falloff = parse_spot_angles(ck, key, t, "hotspot", "falloff", "cone")
+    elif shape == "pyramid":
+        pyramid = parse_pyramid(ck, key, t, direction)
+    return Light(kind, color, specular, position, direction, attenuation, hotspot, falloff, pyramid)
+
+
+def parse_spot_angles(ck: Checker, key: str, t: dict, hot: str, fall: str, shape: str, axis: str = ""):
+    """(hotspot, falloff) half-angles in degrees of a cone or of one axis of a pyramid:
+    0 <= hotspot < falloff < 90."""
+    falloff = ck.number(f"{key}.{fall}", ck.require(t, key, fall, "an angle in (0, 90)",
+                        f"Add {fall}, the half-angle in degrees where the {shape} ends{axis}."),
+                        lo=0, hi=90, lo_open=True, hi_open=True)
+    hotspot = ck.number(f"{key}.{hot}", t.get(hot, 0.0), lo=0)
+    if hotspot >= falloff:
+        ck.fail(f"{key}.{hot}", f"an angle in [0, {fall} = {falloff:g})", t[hot],
+                f"The full-intensity {shape} must be narrower than the falloff {shape}{axis}.")
+    return hotspot, falloff
+
+
+def parse_pyramid(ck: Checker, key: str, t: dict, direction: np.ndarray) -> SpotPyramid:
+    """A rectangular spot (15.4.2): half-angles per axis of the light's frame, whose +y is ``up``
+    made perpendicular to the direction (see :class:`impl.scene.model.SpotPyramid`)."""
+    hot_x, fall_x = parse_spot_angles(ck, key, t, "hotspot_x", "falloff_x", "pyramid",
+                                      " along the light's x axis (horizontal)")
+    hot_y, fall_y = parse_spot_angles(ck, key, t, "hotspot_y", "falloff_y", "pyramid",
+                                      " along the light's y axis (towards up)")
+    up = ck.vector(f"{key}.up", t.get("up", [0.0, 1.0, 0.0]), 3)
+    if np.linalg.norm(up) < 1e-12:
+        ck.fail(f"{key}.up", "a non-zero up vector", t["up"],
+                "Give up = [x, y, z], the side of the light's rectangle that is its +y.")
+    if np.linalg.norm(np.cross(up, direction)) <= 1e-9 * np.linalg.norm(up):
+        ck.fail(f"{key}.up", "an up vector not parallel to the spot's direction "
+                f"{direction.round(6).tolist()}", t.get("up", [0, 1, 0]),
+                "Give up = [x, y, z], the side of the light's rectangle that is its +y, "
+                "e.g. [0, 0, 1] for a spot pointing straight down.")
+    return SpotPyramid(up / np.linalg.norm(up), hot_x, fall_x, hot_y, fall_y)
 
 
 def parse_attenuation(ck: Checker, key: str, value) -> Attenuation:

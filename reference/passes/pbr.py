@@ -47,6 +47,8 @@ def unsupported(scene) -> list[str]:
             why.append(f"objects[{k}] ({obj.name}): blend = {mat.blend!r} (Mitsuba's integrators "
                        f"have no add / subtract / multiply frame-buffer write)")
     for k, light in enumerate(scene.lights):
+        if light.pyramid is not None:
+            why.append(f"lights[{k}]: a rectangular (pyramid) spot (Mitsuba's spot emitter is a cone)")
         if light.type != "directional" and light.attenuation.model != "inverse_square":
             why.append(f"lights[{k}]: {light.attenuation.model!r} attenuation (Mitsuba point/spot "
                        f"lights fall off as 1/d^2 only)")
@@ -64,6 +66,8 @@ def emitters(scene) -> list[dict]:
                             "irradiance": power})
             elif light.type == "point":
                 out.append({"type": "point", "position": [float(x) for x in light.position], "intensity": power})
+            elif light.pyramid is not None:
+                raise ValueError(f"a rectangular (pyramid) spot in a pbr scene: {unsupported(scene)}")
             else:
                 pos, d = np.asarray(light.position, np.float64), np.asarray(light.direction, np.float64)
                 up = [0.0, 1.0, 0.0] if abs(d[1]) < 0.9 else [1.0, 0.0, 0.0]
