@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -26,6 +27,7 @@ from impl.render.shading import pack_frame, pack_lights, shade_points
 from impl.scene import SceneError, load_scene
 
 TOL = 1e-12
+FIXTURE = Path(__file__).resolve().parents[1] / "scenes" / "ch15_spot_pyramid.toml"
 
 SCENE = """[scene]
 chapter = 15
@@ -175,7 +177,7 @@ def test_fixture_footprint_is_the_turned_rectangle():
     shows the pyramid's rectangle and not a cone."""
     from impl.render import render
 
-    scene = load_scene("tests/scenes/ch15_spot_pyramid.toml")
+    scene = load_scene(FIXTURE)
     light = scene.lights[0]
     assert light.pyramid is not None and light.falloff == 0.0
     result = render(scene)

@@ -14,6 +14,8 @@ from impl.scene import Attenuation, Image, Light, Lighting, Pbr, Scene, SpotPyra
 from reference.book_shading import light_sums, spot_pyramid
 from reference.passes.pbr import emitters, render_pbr, unsupported
 
+REPO = Path(__file__).resolve().parents[2]
+
 
 def pyramid_light(position=(0.0, 4.0, 0.0), direction=(0.0, -1.0, 0.0), up=(0.0, 0.0, 1.0),
                   hot=(20.0, 5.0), fall=(40.0, 25.0), attenuation=Attenuation()):
@@ -42,7 +44,7 @@ def test_pyramid_is_dark_behind_the_light_and_turns_with_up():
 
 
 def _scene(light, pbr=None):
-    cam = load_scene("tests/scenes/ch15_spot_pyramid.toml").camera
+    cam = load_scene(REPO / "tests/scenes/ch15_spot_pyramid.toml").camera
     return Scene("pyr", 15, "", Path("/nonexistent/pyr.toml"), "0" * 64, Image(8, 6, np.zeros(3)), cam,
                  (), (light,), np.zeros(3), None, Lighting(clamp=pbr is None), pbr, {}, {})
 
@@ -77,11 +79,11 @@ def test_content_hash_ignores_an_unset_pyramid_and_sees_a_set_one():
     import json
 
     from reference.goldens import scene_content_sha256
-    scene = load_scene("tests/scenes/ch15_pbr_plane_spot.toml")
-    meta = json.loads(Path("golden/ch15_pbr_plane_spot/meta.json").read_text())
+    scene = load_scene(REPO / "tests/scenes/ch15_pbr_plane_spot.toml")
+    meta = json.loads((REPO / "golden/ch15_pbr_plane_spot/meta.json").read_text())
     assert scene.lights[0].pyramid is None
     assert scene_content_sha256(scene) == meta["scene_content_sha256"]
-    base = load_scene("tests/scenes/ch15_spot_pyramid.toml")
+    base = load_scene(REPO / "tests/scenes/ch15_spot_pyramid.toml")
     light = base.lights[0]
     wider = dataclasses.replace(light, pyramid=dataclasses.replace(light.pyramid, falloff_x=36.0))
     assert scene_content_sha256(base) != scene_content_sha256(dataclasses.replace(base, lights=(wider,)))
