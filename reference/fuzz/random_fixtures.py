@@ -28,6 +28,7 @@ FEATURES = {
     "extreme_fov": "fov_x of 5-15 or 120-160 degrees",
     "point": "point lights",
     "spot": "spot lights (hotspot, falloff, direction or target)",
+    "spot_pyramid": 'rectangular spot lights: shape = "pyramid", falloff_x/y, hotspot_x/y, up',
     "attenuation": "linear and inverse-square attenuation",
     "lighting": "[lighting] specular model, terms, clamp",
     "texture": "built-in, PNG and generated textures, filters, wraps, uv projections",
@@ -312,6 +313,17 @@ def draw_light(d: Draw, focus, eye, *, pbr: bool = False, clearance: float = 0.0
             light["target"] = _r(aim)
         else:
             light["direction"] = _r(aim - position)
+        if not pbr and d.chance(0.3, "spot_pyramid"):     # [pbr] refuses pyramids (Mitsuba's is a cone)
+            light["shape"] = "pyramid"
+            for axis in ("x", "y"):
+                falloff = d.num(10, 60)
+                light[f"falloff_{axis}"] = falloff
+                if d.chance(0.6):
+                    light[f"hotspot_{axis}"] = round(falloff * d.num(0.0, 0.9), 3)
+            if d.chance(0.7):                               # else the default +y (never exactly parallel
+                side = np.cross(aim - position, d.unit())     # to a drawn direction)
+                light["up"] = _r(side / np.linalg.norm(side))
+            return light
         falloff = d.num(10, 70)
         light["falloff"] = falloff
         if d.chance(0.7):

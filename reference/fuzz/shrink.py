@@ -19,7 +19,7 @@ OBJECT_KEYS = ("array", "orientation", "quaternion", "scale", "normals", "weld",
 MATERIAL_KEYS = (("texture", "texture_filter", "texture_wrap"), ("pattern",), ("opacity",), ("blend",),
                  ("alpha_cutoff",), ("specular", "shininess"), ("texture_filter",), ("texture_wrap",),
                  ("diffuse",))
-LIGHT_KEYS = (("attenuation",), ("hotspot",), ("specular",))
+LIGHT_KEYS = (("attenuation",), ("hotspot",), ("hotspot_x",), ("hotspot_y",), ("up",), ("specular",))
 
 
 def _without(doc: dict, path: tuple, keys: tuple) -> dict | None:

@@ -67,7 +67,8 @@ def test_every_drawn_fixture_loads_and_the_schema_is_covered(assets):
              "file", "triangles", "strip", "fan")
     expected = ([f"mesh:{k}" for k in kinds]
                 + [f"light:{t}" for t in ("directional", "point", "spot", "target", "direction",
-                                          "hotspot", "falloff", "specular")]
+                                          "hotspot", "falloff", "specular", "shape", "falloff_x",
+                                          "falloff_y", "hotspot_x", "hotspot_y", "up")]
                 + [f"attenuation:{m}" for m in ("none", "linear", "inverse_square")]
                 + [f"camera:{k}" for k in ("target", "up", "orientation", "fov_x", "near", "far",
                                             "pixel_aspect", "clip_style")]
