@@ -20,6 +20,7 @@ ROWS = """Array.from(document.querySelectorAll('details.scene')).map(d => {
   return {scene: d.dataset.scene, group: +d.dataset.group, top: r.top, bottom: r.bottom,
           shown: getComputedStyle(d).display !== 'none', open: d.open,
           text: d.querySelector('summary').innerText}; })"""
+ARROW = "getComputedStyle(document.querySelector('#scenes-head button'), '::after').content"
 WIDTHS = "[document.documentElement.scrollWidth, document.documentElement.clientWidth]"
 
 
@@ -98,6 +99,7 @@ def test_the_index_answers_what_failed_how_badly_since_when_in_the_first_screen(
     shutil.copy(shot, golden_report_dir / "browser-check.png")
 
     # sorting by a column header, and the failures-only view of index.html#failures
+    assert browser.js(ARROW) != "none"
     browser.js("document.querySelector('#scenes-head button[data-key=scene]').click()")
     names = [r["scene"] for r in browser.js(ROWS)]
     assert names == sorted(names)
@@ -112,6 +114,7 @@ def test_the_index_works_without_javascript(browser, report_dir):
     browser.scripts(False)
     browser.load((report_dir / "index.html").as_uri())
     fits(browser)
+    assert browser.js(ARROW) == "none"                   # no sort arrows where sorting cannot work
     rows = browser.js(ROWS)
     assert [r["group"] for r in rows] == sorted(r["group"] for r in rows) and rows[0]["bottom"] <= HEIGHT
     open_row(browser, "scene_00017")
