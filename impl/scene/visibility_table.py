@@ -69,6 +69,10 @@ def _portals(ck: Checker, key: str, value):
     return value
 
 
+_SPLIT = {"split_static": Key(False, _boolean, "true: objects straddling cells, nodes or planes are split "
+                             "along them into pieces, each in one region (static scenes, 16.3, 16.4, 16.5.2); "
+                             "an object is drawn (whole) when any of its pieces is potentially visible")}
+
 _COMMON = {"exact_clipping": Key(False, _boolean, "true: boxes no single plane rejects are decided by "
                                  "clipping their faces (16.1.1); false: they are kept")}
 
@@ -80,7 +84,8 @@ def _tree(method: str) -> dict[str, Key]:
             "max_depth": Key(5, _integer(0, MAX_TREE_DEPTH[method]), "deepest level"),
             "max_objects": Key(8, _integer(1), "adaptive: split a node holding more objects"),
             "min_size": Key(0.0, _number(0), "smallest child width"),
-            "looseness": Key(1.0, _number(1, 8), "1: tight nodes, 2: loose (each node twice its cell)")}
+            "looseness": Key(1.0, _number(1, 8), "1: tight nodes, 2: loose (each node twice its cell)"),
+            **_SPLIT}
 
 
 #: method -> {key: Key}; every method also takes ``method`` itself.
@@ -91,7 +96,8 @@ METHODS: dict[str, dict[str, Key]] = {
              "cell_size": Key(None, _number(0, lo_open=True), "cell edge (default: twice the median object "
                               "extent; objects larger than a cell are kept aside and always tested)"),
              "axes": Key("xz", _choice("xz", "xyz"), '"xz": a 2D grid, "xyz": 3D'),
-             "ring": Key(1, _integer(0, MAX_GRID_RING), "neighbour margin of nearest-cell assignment")},
+             "ring": Key(1, _integer(0, MAX_GRID_RING), "neighbour margin of nearest-cell assignment"),
+             **_SPLIT},
     "quadtree": {**_COMMON, **_tree("quadtree")},
     "octree": {**_COMMON, **_tree("octree")},
     "bsp": {**_COMMON,
@@ -99,7 +105,8 @@ METHODS: dict[str, dict[str, Key]] = {
             "max_objects": Key(2, _integer(1), "leaf size"),
             "max_depth": Key(16, _integer(1, MAX_BSP_DEPTH), "deepest level"),
             "w_split": Key(3.0, _number(0), "score weight of split objects"),
-            "w_balance": Key(1.0, _number(0), "score weight of imbalance")},
+            "w_balance": Key(1.0, _number(0), "score weight of imbalance"),
+            **_SPLIT},
     "pvs": {**_COMMON,
             "viewpoints": Key({}, _viewpoints, "{room = [[x, y, z], ...]} sample points per cell"),
             "resolution": Key(64, _integer(1, MAX_PVS_RESOLUTION), "cube face size of the id renders")},

@@ -7,6 +7,8 @@ trees), :mod:`.bsp` (triangle BSP, 16.5.1), :mod:`.object_bsp` (object BSP, 16.5
 :mod:`.pvs` (ID-buffer PVS, 16.6.1), :mod:`.portal` (portal rendering, 16.6.2),
 :mod:`.occlusion_query` (a bounding box rasterised against the z-buffer, visible samples
 counted, 16.1.2), :mod:`.occlusion_culling` (occlusion culling front to back with those queries),
+:mod:`.split` (static objects cut into pieces along grid lines, node boundaries or BSP planes,
+16.3, 16.4, 16.5.2),
 :mod:`.debug` (top-down tree maps), :mod:`.select` (``select_objects(scene)``, driven by
 the fixture's ``[visibility]`` table) and :mod:`.driver` (``render_scene(scene)``: renders what
 ``select_objects`` selects with :func:`impl.render.render`).

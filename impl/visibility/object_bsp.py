@@ -1,4 +1,5 @@
-"""Object-level BSP with arbitrary dividing planes (16.5.2), for rendering: objects stay whole.
+"""Object-level BSP with arbitrary dividing planes (16.5.2), for rendering: objects stay whole (or,
+static, are split along the planes).
 
 1. Candidate normals: the world axes, or the face normals of every object's oriented bounding
    box (its model axes in world space), **deduplicated**: ``n`` and ``-n`` give the same planes,
@@ -8,7 +9,10 @@
 3. Each (normal, critical d) is scored ``-w_split * n_split - w_balance * |n_front - n_back|``
    ([DERIVED]); ties go to the earlier normal, then the smaller d. An object with
    ``d_min >= d`` is in front, ``d_max <= d`` behind, else it straddles.
-4. The best plane splits the node; straddling objects stay at the node (they may be dynamic).
+4. The best plane splits the node; straddling objects stay at the node (they may be dynamic),
+   or, given their ``triangles`` (static objects), are split along the plane into a front and a
+   back piece with their own critical values; items are then the objects and those pieces
+   (``source``: the object of each item).
    Recursion stops at ``max_objects`` objects, at ``max_depth``, or when no plane separates
    anything (every candidate leaves one side empty).
 
@@ -23,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .frustum import boxes_visible, frustum_corners
+from .split import split_by_plane, triangle_areas
 from .view import View
 
 __all__ = ["ObjectBSP", "candidate_normals", "critical_values"]
@@ -75,19 +80,46 @@ class ObjectBSP:
     """
 
     def __init__(self, vertices_per_object, *, normals=None, frames=None, max_objects: int = 2,
-                 max_depth: int = 16, w_split: float = 3.0, w_balance: float = 1.0):
+                 max_depth: int = 16, w_split: float = 3.0, w_balance: float = 1.0, triangles=None):
         if normals is None:
             normals = np.eye(3) if frames is None else np.concatenate(
                 [np.eye(3)] + [np.asarray(f, float).reshape(3, 3) for f in frames])
         self.normals = candidate_normals(normals)
         self.vertices = list(vertices_per_object)
         self.d_min, self.d_max = critical_values(self.normals, self.vertices)
-        self.box_min = np.array([np.min(v, 0) if len(v) else np.full(3, np.inf) for v in self.vertices]).reshape(-1, 3)
-        self.box_max = np.array([np.max(v, 0) if len(v) else np.full(3, -np.inf) for v in self.vertices]).reshape(-1, 3)
         self.w_split, self.w_balance = float(w_split), float(w_balance)
         self.nodes: list[_Node] = []
+        #: items: the objects, then the pieces of split ones; ``source[i]`` = the item's object
+        self.source = np.arange(len(self.vertices))
+        self.triangles = None if triangles is None else [np.asarray(t, float).reshape(-1, 3, 3) for t in triangles]
+        self.splits = 0
         valid = np.flatnonzero(np.isfinite(self.d_min[0])) if len(self.normals) else np.zeros(0, int)
         self._build(valid, max_objects, max_depth)
+        self.source = np.asarray(self.source, int)
+        self.box_min = np.array([np.min(v, 0) if len(v) else np.full(3, np.inf) for v in self.vertices]).reshape(-1, 3)
+        self.box_max = np.array([np.max(v, 0) if len(v) else np.full(3, -np.inf) for v in self.vertices]).reshape(-1, 3)
+
+    def _split(self, items, normal: int, d: float) -> tuple[np.ndarray, np.ndarray]:
+        """Split static items straddling the plane (16.5.2 step 4): each becomes a front and a
+        back piece (new items with their own critical values). Returns (front, back) items."""
+        front, back, new_vertices, new_source = [], [], [], []
+        first = len(self.vertices)
+        for item in items:
+            f, f_src, b, b_src = split_by_plane(self.triangles[item], np.zeros(len(self.triangles[item]), int),
+                                                self.normals[normal], d)
+            for piece, side in ((f, front), (b, back)):
+                piece = piece[triangle_areas(piece) > 0.0]
+                if len(piece):
+                    side.append(first + len(new_vertices))
+                    new_vertices.append(piece.reshape(-1, 3))
+                    new_source.append(self.source[item])
+                    self.triangles.append(piece)
+        self.splits += len(items)
+        self.vertices += new_vertices
+        self.source = np.concatenate([self.source, np.array(new_source, int)])
+        lo, hi = critical_values(self.normals, new_vertices)
+        self.d_min, self.d_max = np.hstack([self.d_min, lo]), np.hstack([self.d_max, hi])
+        return np.array(front, int), np.array(back, int)
 
     def best_plane(self, objects: np.ndarray) -> tuple[int, float, float, tuple[int, int, int]]:
         """The best (normal index, d, score, (n_front, n_back, n_split)) for ``objects``."""
@@ -131,9 +163,14 @@ class ObjectBSP:
             lo, hi = self.d_min[normal, objs], self.d_max[normal, objs]
             is_front = lo >= d
             is_back = (hi <= d) & ~is_front
-            self.nodes.append(_Node(normal, d, objs[~(is_front | is_back)]))
-            stack.append((objs[is_back], depth + 1, k, "back"))
-            stack.append((objs[is_front], depth + 1, k, "front"))
+            straddling = objs[~(is_front | is_back)]
+            front, back = objs[is_front], objs[is_back]
+            if self.triangles is not None and len(straddling):
+                f, b = self._split(straddling, normal, d)
+                front, back, straddling = np.concatenate([front, f]), np.concatenate([back, b]), straddling[:0]
+            self.nodes.append(_Node(normal, d, straddling))
+            stack.append((back, depth + 1, k, "back"))
+            stack.append((front, depth + 1, k, "front"))
 
     @property
     def node_count(self) -> int:

@@ -23,6 +23,7 @@ Nodes are stored in depth-first order, so the objects of a subtree are one conti
 """
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import numpy as np
@@ -125,20 +126,36 @@ class SpatialTree:
         self.node_min, self.node_max = np.array(node_min), np.array(node_max)
         self.depth = np.array(depth, int)
         self.child_index = np.array(child_index, int).reshape(-1, n_children)
-        counts = np.array([len(o) for o in node_objects], int)
-        self.node_start = np.concatenate([[0], np.cumsum(counts)])
-        self.objects = np.concatenate(node_objects).astype(int) if node_objects else np.zeros(0, int)
         # Subtree end (exclusive) of each node in depth-first order.
         self.subtree_end = np.arange(1, len(depth) + 1)
         for k in range(len(depth) - 1, -1, -1):
             if self.child_index[k, -1] >= 0:
                 self.subtree_end[k] = self.subtree_end[self.child_index[k, -1]]
-        # Query bounds: loose bounds, the root's grown to cover objects outside it.
+        self._store(node_objects)
+
+    def _store(self, node_objects):
+        """The objects of each node (CSR) and the query bounds: loose bounds, the root's grown
+        to cover objects outside it."""
+        counts = np.array([len(o) for o in node_objects], int)
+        self.node_start = np.concatenate([[0], np.cumsum(counts)])
+        self.objects = np.concatenate(node_objects).astype(int) if node_objects else np.zeros(0, int)
         self.bound_min, self.bound_max = self._loose(self.node_min, self.node_max)
         root_objs = self.node_objects(0)
         if len(root_objs):
             self.bound_min[0] = np.minimum(self.bound_min[0], self.box_min[root_objs].min(0))
             self.bound_max[0] = np.maximum(self.bound_max[0], self.box_max[root_objs].max(0))
+
+    def with_items(self, box_min, box_max, node_of_item) -> "SpatialTree":
+        """The same nodes holding other items, each at a given node: the pieces of split static
+        objects (16.4, :func:`impl.visibility.split.split_into_tree`), by their AABBs."""
+        tree = copy.copy(self)
+        tree.box_min = np.asarray(box_min, float).reshape(-1, 3)
+        tree.box_max = np.asarray(box_max, float).reshape(-1, 3)
+        node_of_item = np.asarray(node_of_item, int)
+        order = np.argsort(node_of_item, kind="stable")
+        counts = np.bincount(node_of_item, minlength=self.node_count)
+        tree._store(np.split(order, np.cumsum(counts)[:-1]))
+        return tree
 
     # -- inspection ---------------------------------------------------------------------------
     @property

@@ -24,6 +24,9 @@ viewpoints     pvs: {room = [[x, y, z], ...]} sample points per cell; ``resoluti
                face size of the ID renders)
 portals        portals: [{name, rooms = [a, b], vertices = [[x, y, z], ...], open = true}];
                ``viewer_room`` (default: the room whose bounds hold the camera)
+split_static   grid/quadtree/octree/bsp: true splits objects straddling grid lines, node boundaries
+               or planes into pieces, each in one region (static scenes, 16.3, 16.4, 16.5.2); an
+               object is submitted, whole, when any of its pieces is selected (default false)
 batch          occlusion: objects per front-to-back batch (default 4); the first batch is drawn
                unqueried, every later box is rasterised against the z-buffer (16.1.2)
 =============  =============================================================================
@@ -33,7 +36,7 @@ Stats: ``method``, ``objects_total``, ``objects_selected``, ``triangles_selected
 ``objects_tested`` (individual box tests), ``nodes_visited`` / ``cells_visited``,
 ``rooms_rendered`` / ``rooms_considered`` / ``rooms_untouched``, occlusion: ``objects_queried``,
 ``objects_occluded``, ``occluders``, ``near_kept``, ``samples_passed``, ``samples_per_query``,
-``depth_passes``; ``build_s`` (structure, memoised
+``depth_passes``; split_static: ``pieces_total``, ``pieces_selected``, ``objects_split``; ``build_s`` (structure, memoised
 per objects tuple: ``structure_cached``), ``query_s``, ``time_s``.
 """
 from __future__ import annotations
@@ -62,6 +65,7 @@ from .octree import Octree
 from .portal import Portal, PortalGraph
 from .pvs import compute_pvs
 from .quadtree import Quadtree
+from .split import split_along_grid, split_into_tree, world_triangles
 from .view import view_from_camera
 
 __all__ = ["Selection", "select_objects", "METHODS", "METHOD_KEYS"]
@@ -130,14 +134,36 @@ def _build_grid(scene, p, box_min, box_max) -> dict:
     cell = p["cell_size"]
     if cell is None:
         cell = 2.0 * float(np.median(extent.max(axis=1))) if len(extent) else 1.0
-    centers = ((box_min + box_max) / 2.0)[valid][:, axes]
-    span = np.ptp(centers, axis=0) if len(centers) else np.zeros(len(axes))
+    split = p["split_static"] and valid.any()
+    if split:                        # the grid covers the objects' boxes, cut along its lines
+        origin = box_min[valid][:, axes].min(axis=0)
+        span = box_max[valid][:, axes].max(axis=0) - origin
+    else:                            # the grid covers the box centres (nearest-cell assignment)
+        centers = ((box_min + box_max) / 2.0)[valid][:, axes]
+        span = np.ptp(centers, axis=0) if len(centers) else np.zeros(len(axes))
     cells = float(np.prod(np.floor(span / max(cell, 1e-300)) + 1))
     if cells > MAX_GRID_CELLS:
         raise ValueError(f"{scene.path}: visibility.cell_size: expected a cell edge giving at most "
                          f"{MAX_GRID_CELLS} cells, got {cell:g} ({cells:.3g} cells over the objects' "
                          f"extent {span.round(6).tolist()}). Use a larger cell_size.")
-    return {"grid": Grid(box_min, box_max, max(cell, 1e-9), axes=axes)}
+    cell = max(cell, 1e-9)
+    if not split:
+        return {"grid": Grid(box_min, box_max, cell, axes=axes)}
+    shape = np.floor(span / cell).astype(int) + 1
+    pieces = split_along_grid(*world_triangles(scene), origin, np.full(len(axes), cell), shape, axes)
+    piece_min, piece_max = pieces.boxes()
+    return {"grid": Grid(piece_min, piece_max, cell, origin=origin, shape=shape, axes=axes), "pieces": pieces,
+            "piece_min": piece_min, "piece_max": piece_max}
+
+
+def _owners(f: Frame, items) -> np.ndarray:
+    """The objects of the selected items: themselves, or the owners of split pieces."""
+    pieces = f.built.get("pieces")
+    if pieces is None:
+        return np.asarray(items, int)
+    f.stats.update(pieces_total=pieces.count, pieces_selected=int(len(items)),
+                   objects_split=int(np.sum(np.bincount(pieces.owner, minlength=1) > 1)))
+    return np.unique(pieces.owner[np.asarray(items, int)])
 
 
 def _grid(f: Frame):
@@ -145,14 +171,22 @@ def _grid(f: Frame):
     corners = frustum_corners(f.view)
     query = grid.query(corners.min(0), corners.max(0), ring=int(f.params["ring"]))
     f.stats.update(cells_visited=query.cells_visited, cells_total=grid.cell_count)
-    return f.frustum_only(query.objects)
+    if "pieces" not in f.built:
+        return f.frustum_only(query.objects)
+    items, lo, hi = query.objects, f.built["piece_min"], f.built["piece_max"]
+    f.stats["objects_tested"] = len(items)
+    return _owners(f, items[boxes_visible(f.view, lo[items], hi[items], f.params["exact_clipping"])])
 
 
 def _tree_builder(tree_cls):
     def build(scene, p, box_min, box_max) -> dict:
-        return {"tree": tree_cls(box_min, box_max, max_depth=int(p["max_depth"]),
-                                 max_objects=None if p["subdivision"] == "fixed" else int(p["max_objects"]),
-                                 min_size=float(p["min_size"]), looseness=float(p["looseness"]))}
+        tree = tree_cls(box_min, box_max, max_depth=int(p["max_depth"]),
+                        max_objects=None if p["subdivision"] == "fixed" else int(p["max_objects"]),
+                        min_size=float(p["min_size"]), looseness=float(p["looseness"]))
+        if not p["split_static"]:
+            return {"tree": tree}
+        pieces = split_into_tree(tree, *world_triangles(scene))
+        return {"tree": tree.with_items(*pieces.boxes(), pieces.region), "pieces": pieces}
     return build
 
 
@@ -161,21 +195,29 @@ def _tree(f: Frame):
     query = tree.frustum_query(f.view, f.params["exact_clipping"])
     f.stats.update(nodes_visited=query.nodes_visited, nodes_total=tree.node_count,
                    objects_tested=query.objects_tested)
-    return query.objects
+    return _owners(f, query.objects)
 
 
 def _build_bsp(scene, p, box_min, box_max) -> dict:
     rotations = object_rotations(scene.objects)
-    return {"bsp": ObjectBSP([world_vertices(o, r) for o, r in zip(scene.objects, rotations)],
-                             frames=list(rotations) if p["normals"] == "boxes" else None,
+    vertices = [world_vertices(o, r) for o, r in zip(scene.objects, rotations)]
+    return {"bsp": ObjectBSP(vertices, frames=list(rotations) if p["normals"] == "boxes" else None,
                              max_objects=int(p["max_objects"]), max_depth=int(p["max_depth"]),
-                             w_split=float(p["w_split"]), w_balance=float(p["w_balance"]))}
+                             w_split=float(p["w_split"]), w_balance=float(p["w_balance"]),
+                             triangles=[v[o.indices] for v, o in zip(vertices, scene.objects)]
+                             if p["split_static"] else None)}
 
 
 def _bsp(f: Frame):
-    chosen, visited = f.built["bsp"].frustum_query(f.view, f.params["exact_clipping"])
-    f.stats.update(nodes_visited=visited, nodes_total=f.built["bsp"].node_count)
-    return chosen
+    bsp = f.built["bsp"]
+    chosen, visited = bsp.frustum_query(f.view, f.params["exact_clipping"])
+    f.stats.update(nodes_visited=visited, nodes_total=bsp.node_count)
+    if bsp.triangles is not None:
+        stored = bsp.source[np.concatenate([n.objects for n in bsp.nodes]).astype(int)] if bsp.nodes \
+            else np.zeros(0, int)
+        f.stats.update(pieces_total=int(len(stored)), pieces_selected=int(len(chosen)),
+                       objects_split=int(np.sum(np.bincount(stored, minlength=1) > 1)))
+    return np.unique(bsp.source[chosen])
 
 
 def _build_pvs(scene, p, box_min, box_max) -> dict:

@@ -25,6 +25,8 @@ BAD_VISIBILITY = [
     ('method = "pvs"\nviewpoints = { hall = [[0, 1]] }\n', "visibility.viewpoints.hall", "[[0, 1]]"),
     ('method = "pvs"\nresolution = 100000\n', "visibility.resolution", "100000"),
     ('method = "occlusion"\nbatch = 0\n', "visibility.batch", "0"),
+    ('method = "grid"\nsplit_static = 1\n', "visibility.split_static", "1"),
+    ('method = "frustum"\nsplit_static = true\n', "visibility.split_static", 'the unknown key "split_static"'),
     ('method = "portals"\nviewer_room = "attic"\n', "visibility.viewer_room", '"attic"'),
     ('method = "portals"\n[[visibility.portals]]\nrooms = ["hall", "attic"]\nvertices = [[0, 0, 0], [0, 1, 0], [1, 1, 0]]\n',
      "visibility.portals[0].rooms", '"attic"'),
