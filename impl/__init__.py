@@ -33,6 +33,9 @@ Vertex normals         A mesh without normals is drawn faceted: every triangle c
 Camera                 Rows right, up, forward of the camera->world rotation. Look-at:
                        forward = normalize(target - eye), right = normalize(up x forward),
                        up' = forward x right; or heading-pitch-bank (eq. 10.22).
+Spot lights            ``direction`` is where the light travels. A rectangular (pyramid) spot's
+                       frame is built like the camera's: x = normalize(up x direction),
+                       y = direction x x; its half-angles are per axis of that frame (15.4.2).
 Blending               alpha = opacity x texture alpha; layered objects (opacity < 1, or
                        material ``blend`` add / subtract / multiply) are composited after the
                        opaque surfaces in fixture order: ``c = alpha src + (1 - alpha) dst``,
