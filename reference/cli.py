@@ -155,7 +155,8 @@ def check_one(name: str, scene, rendered, root: Path, command: str):
     old = goldens.read_golden(name, root)
     diffs = compare(old, Rendered(fresh.gbuffer, fresh.book, fresh.pbr, fresh.pbr_variance))
     bad = [key for key, d in diffs.items() if d > tolerance(key)]
-    status = "missing" if not old.exists else goldens.golden_status(scene, root)
+    state = goldens.golden_state(scene, old)
+    status = state.status if state.status in ("ok", "missing") else "stale"
     return (name, status, rendered.timings, diffs, bad)
 
 

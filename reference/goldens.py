@@ -8,7 +8,7 @@ variance of ONE sample: the standard error of the mean is ``sqrt(var / spp)``), 
 and ``meta.json``. A golden is *stale* when ``meta.json``'s ``scene_sha256`` differs from the
 loaded scene's ``sha256``, when ``scene_content_sha256`` differs from a hash of the loaded
 arrays (the fixture is unchanged but ``impl.scene``/``impl.mesh`` now tessellate it
-differently), or when a pass the scene needs is absent.
+differently), or when a pass the scene needs is absent: :func:`golden_state`, the one rule.
 
 Relative ``root`` folders are resolved against the working directory (the harness and the
 command line pass absolute folders taken from the project's ini file, ``reference.project``);
@@ -210,31 +210,91 @@ def scene_content_sha256(scene) -> str:
     return h.hexdigest()
 
 
-def required_files(scene) -> list[str]:
-    files = ["meta.json", "gbuffer.exr", "book.exr"]
-    if scene.pbr is not None:
-        files += ["pbr.exr", "pbr_variance.exr"]
-    return files
+#: The golden images each pass is compared against (fields of :class:`Golden`).
+PASS_IMAGES = {"gbuffer": ("gbuffer",), "book": ("book",), "pbr": ("pbr", "pbr_variance")}
+_FILE_OF = {"gbuffer": "gbuffer.exr", **IMAGE_FILES}
+
+
+def scene_passes(scene) -> tuple[str, ...]:
+    """The passes a scene's golden holds: gbuffer and book, and pbr for a ``[pbr]`` fixture."""
+    return ("gbuffer", "book") + (("pbr",) if scene.pbr is not None else ())
+
+
+@dataclass(frozen=True)
+class GoldenState:
+    """What a golden is to the scene it was rendered from (:func:`golden_state`)."""
+    status: str         # "ok", "missing", "incomplete", "stale" or "unhashed"
+    reason: str = ""    # "" when ok; else what is wrong, naming the file
+
+    @property
+    def needs_render(self) -> bool:
+        """Whether ``python -m reference render --stale`` re-renders it (every state but ok
+        and missing, which ``--missing`` renders)."""
+        return self.status not in ("ok", "missing")
+
+
+def golden_state(scene, golden: Golden, passes=None) -> GoldenState:
+    """The one rule for whether ``golden`` belongs to ``scene``, for the harness (one pass) and
+    for ``render --missing / --stale`` (every pass of :func:`scene_passes`, the default). The
+    first that applies:
+
+    * ``missing``: no ``meta.json``;
+    * ``incomplete``: a file of one of ``passes`` is absent;
+    * ``stale``: ``scene_sha256`` differs from the scene's (the fixture or a mesh/texture it
+      references changed), or ``scene_content_sha256`` differs from a hash of the loaded arrays
+      (the fixture is unchanged but impl.scene / impl.mesh tessellate it differently);
+    * ``unhashed``: ``meta.json`` predates ``scene_content_sha256`` (the harness compares
+      against it, ``--stale`` re-renders it);
+    * ``ok``."""
+    if not golden.exists:
+        return GoldenState("missing", f"{golden.path}/meta.json not found")
+    absent = [_FILE_OF[k] for p in (scene_passes(scene) if passes is None else passes) for k in PASS_IMAGES[p]
+              if getattr(golden, k) is None]
+    if absent:
+        return GoldenState("incomplete", f"{golden.path}: no {', '.join(absent)}")
+    meta = golden.meta
+    recorded = meta.get("scene_sha256")
+    if recorded != scene.sha256:
+        return GoldenState("stale", f"the scene's sha256 {scene.sha256[:12]} differs from {golden.path}/meta.json's "
+                                    f"{str(recorded)[:12]}: the fixture or a mesh/texture it references changed "
+                                    f"after the golden was rendered")
+    if "scene_content_sha256" not in meta:
+        return GoldenState("unhashed", f"{golden.path}/meta.json has no scene_content_sha256 (an older golden)")
+    now = scene_content_sha256(scene)
+    if now != meta["scene_content_sha256"]:
+        return GoldenState("stale", f"the fixture is unchanged but loads to different arrays (content sha256 "
+                                    f"{now[:12]} vs meta.json's {meta['scene_content_sha256'][:12]}): "
+                                    f"impl.scene / impl.mesh tessellate it differently since the golden was rendered")
+    return GoldenState("ok")
+
+
+def nonfinite_pixels(golden: Golden, pass_name: str) -> str:
+    """What in the golden images of ``pass_name`` is NaN or infinite ("" if nothing); only
+    G-buffer depth may be +inf (the background)."""
+    if pass_name == "gbuffer":
+        files = {k: ("gbuffer.exr", a) for k, a in (golden.gbuffer or {}).items()}
+    else:
+        files = {k: (_FILE_OF[k], getattr(golden, k)) for k in PASS_IMAGES[pass_name]}
+    for key, (filename, a) in files.items():
+        if a is None or a.dtype.kind != "f":
+            continue
+        bad = np.isnan(a) | (a == -np.inf) if key == "depth" else ~np.isfinite(a)
+        count = int(bad.reshape(a.shape[0], a.shape[1], -1).any(-1).sum())
+        if count:
+            where = f" in {key}" if pass_name == "gbuffer" else ""
+            return (f"{golden.path / filename}: {count} pixels are NaN or infinite{where} "
+                    f"(a golden must be finite; only depth may be +inf, on the background)")
+    return ""
 
 
 def golden_status(scene, root: str | Path = "golden") -> str:
-    """"missing" (no meta.json), "stale" (``scene_sha256`` or ``scene_content_sha256`` differs
-    from the loaded scene's, or a file the scene needs is absent) or "ok"."""
-    folder = resolve_root(root) / scene.name
-    meta_path = folder / "meta.json"
-    if not meta_path.is_file():
-        return "missing"
+    """"missing", "stale" (:meth:`GoldenState.needs_render`, or a golden that cannot be read:
+    re-rendering replaces it) or "ok": what ``render --missing / --stale`` select by."""
     try:
-        meta = read_meta(meta_path)
-    except ValueError:                  # unreadable: re-rendering replaces it
+        state = golden_state(scene, read_golden(scene.name, root))
+    except (ValueError, OSError):       # GoldenError (meta.json), an unreadable EXR
         return "stale"
-    if meta.get("scene_sha256") != scene.sha256:
-        return "stale"
-    if meta.get("scene_content_sha256") != scene_content_sha256(scene):
-        return "stale"
-    if not all((folder / f).is_file() for f in required_files(scene)):
-        return "stale"
-    return "ok"
+    return "stale" if state.needs_render else state.status
 
 
 def write_golden_folder(folder: Path, *, gbuffer: dict, book: np.ndarray, meta: dict,

@@ -19,11 +19,12 @@ import numpy as np
 
 from reference.harness import history, options, report
 from reference.harness.compare import compare_pass
+from reference.harness.records import GoldenRecord, SceneFacts
 
 H, W = 48, 64
 
 
-def _prototypes(out: Path) -> dict[str, list[dict]]:
+def _prototypes(out: Path) -> dict[str, list[GoldenRecord]]:
     """kind -> the records of one scene's gbuffer and book passes (images under img/_kind/)."""
     rng = np.random.default_rng(3)
     y, x = np.mgrid[0:H, 0:W]
@@ -41,10 +42,9 @@ def _prototypes(out: Path) -> dict[str, list[dict]]:
         for pass_name in ("gbuffer", "book"):
             comp = compare_pass(pass_name, options.resolve({}, pass_name), impl, golden)
             imgs, scale = report.write_comparison_images(comp, out, f"_{kind}", pass_name)
-            recs.append({"scene": f"_{kind}", "pass": pass_name, "status": comp.status, "chapter": 15,
-                         "message": "", "metrics": comp.metrics, "gates": comp.gates,
-                         "params": {}, "images": imgs, "diff_scale": scale,
-                         "near_threshold": comp.near_threshold})
+            recs.append(GoldenRecord(scene=f"_{kind}", pass_name=pass_name, status=comp.status, chapter=15,
+                                     metrics=comp.metrics, gates=comp.gates, images=imgs, diff_scale=scale,
+                                     near_threshold=comp.near_threshold))
         protos[kind] = recs
     return protos
 
@@ -65,7 +65,7 @@ def scene_kind(k: int) -> str:
     return "ok"
 
 
-def build(out: Path, n_scenes: int, history_runs: int = 3) -> list[dict]:
+def build(out: Path, n_scenes: int, history_runs: int = 3) -> list[GoldenRecord]:
     """Write a report of ``n_scenes`` scenes (two passes each) into ``out``; returns the records.
     Scenes whose number is a multiple of 20 (among the failing ones) fail for the first time in
     this run; the other failing ones failed in every earlier run."""
@@ -75,30 +75,28 @@ def build(out: Path, n_scenes: int, history_runs: int = 3) -> list[dict]:
     for k in range(n_scenes):
         name, kind = f"scene_{k:05d}", scene_kind(k)
         if kind == "missing":
-            records.append({"scene": name, "pass": "book", "status": "missing", "chapter": 15,
-                            "message": f"no golden for {name}: run python -m reference render {name}",
-                            "metrics": {}, "gates": [], "params": {}, "images": {},
-                            "near_threshold": False})
+            records.append(GoldenRecord(scene=name, pass_name="book", status="missing", chapter=15,
+                                        message=f"no golden for {name}: run python -m reference render {name}"))
         else:
             (out / "img" / name).mkdir(parents=True, exist_ok=True)
             for proto in protos[kind]:
                 r = copy.deepcopy(proto)
-                r["scene"] = name
-                for img_kind, rel in proto["images"].items():
-                    r["images"][img_kind] = rel.replace(f"img/_{kind}/", f"img/{name}/")
-                    _link(out / rel, out / r["images"][img_kind])
+                r.scene = name
+                for img_kind, rel in proto.images.items():
+                    r.images[img_kind] = rel.replace(f"img/_{kind}/", f"img/{name}/")
+                    _link(out / rel, out / r.images[img_kind])
                 records.append(r)
-        scenes[name] = {"fixture": f"tests/scenes/{name}.toml", "fixture_text": "[image]\nwidth = 64\n",
-                        "golden_meta": {"spp": 16}, "description": "synthetic", "chapter": 15}
+        scenes[name] = SceneFacts(name, fixture=f"tests/scenes/{name}.toml", fixture_text="[image]\nwidth = 64\n",
+                                  golden_meta={"spp": 16}, description="synthetic", chapter=15)
     for kind in protos:
         shutil.rmtree(out / "img" / f"_{kind}")
     runs = []
     for t in range(history_runs):
         verdicts = {}
         for r in records:
-            k = int(r["scene"].split("_")[1])
-            was = r["status"] if r["status"] != "fail" or k % 20 != 7 else "pass"
-            verdicts[f"{r['scene']}/{r['pass']}"] = {"status": was, "gates": {}}
+            k = int(r.scene.split("_")[1])
+            was = r.status if r.status != "fail" or k % 20 != 7 else "pass"
+            verdicts[f"{r.scene}/{r.pass_name}"] = {"status": was, "gates": {}}
         runs.append({"time": f"2026-12-1{t} 09:00:00", "commit": None, "verdicts": verdicts})
     history.annotate(records, runs)
     report.write_report(out, records, [], {"finished": "now", "workers": 1, "timings": {}, "notes": [],

@@ -19,6 +19,7 @@ from pathlib import Path
 
 from reference.harness import options, report
 from reference.harness.compare import Comparison, compare_pass
+from reference.harness.records import GoldenRecord, SceneFacts
 
 DEFAULT_RENDERER = "impl.visibility.driver:render_scene"
 
@@ -42,8 +43,8 @@ class Verdict:
     status: str
     failing: dict[str, list[str]] = field(default_factory=dict)   # pass -> failed gates
     message: str = ""
-    records: list[dict] = field(default_factory=list)             # harness records (report)
-    facts: dict = field(default_factory=dict)                     # harness scene facts (report)
+    records: list[GoldenRecord] = field(default_factory=list)     # harness records (report)
+    facts: SceneFacts | None = None                               # harness scene facts (report)
     comparisons: dict[str, Comparison] = field(default_factory=dict)
     seconds: float = 0.0
 
@@ -71,24 +72,24 @@ def judge(path: Path, root: Path, renderer=None, command: str = "python -m refer
     t0 = time.perf_counter()
     text = path.read_text(encoding="utf-8")
     verdict = Verdict(path.stem, "error")
-    verdict.facts = {"fixture": path.name, "fixture_text": text, "chapter": 15, "description": "",
-                     "disabled": [], "golden_meta": None, "sha256": "", "render": None}
+    verdict.facts = SceneFacts(path.stem, fixture=path.name, fixture_text=text, chapter=15)
     try:
         scene = load_scene(path, root=root)
     except SceneError as err:
         verdict.status, verdict.message = "invalid", f"the fuzzer drew an invalid fixture: {err}"
         return verdict
-    verdict.facts.update(chapter=scene.chapter, description=scene.description, sha256=scene.sha256)
+    verdict.facts.chapter, verdict.facts.description = scene.chapter, scene.description
+    verdict.facts.sha256 = scene.sha256
     stage = "impl"
     try:
         impl = renderer(scene)
-        verdict.facts["render"] = report.render_facts(getattr(impl, "stats", {}), scene)
+        verdict.facts.render = report.render_facts(getattr(impl, "stats", {}), scene)
         stage = "reference"
         rendered = render_scene(scene)
         with tempfile.TemporaryDirectory(prefix="fuzz-golden-") as tmp:
             write_scene_golden(scene, rendered, Path(tmp), command)
             golden = read_golden(scene.name, Path(tmp))
-        verdict.facts["golden_meta"] = dict(golden.meta)
+        verdict.facts.golden_meta = dict(golden.meta)
         stage = "comparison"
         spp, dof = pbr_sampling(golden.meta)
         for pass_name in options.active_passes(scene.compare, scene.pbr is not None, path.name):
@@ -110,15 +111,14 @@ def judge(path: Path, root: Path, renderer=None, command: str = "python -m refer
     return verdict
 
 
-def _record(name, pass_name, fixture, chapter, policy, comp: Comparison) -> dict:
-    """A comparison record with the fields of the harness plugin's (what the report reads)."""
+def _record(name, pass_name, fixture, chapter, policy, comp: Comparison) -> GoldenRecord:
+    """A comparison record as the harness plugin makes it (what the report reads)."""
     lines = comp.failure_lines()
-    return {"scene": name, "pass": pass_name, "nodeid": f"{fixture}::fuzz[{name}-{pass_name}]",
-            "fixture": fixture, "chapter": chapter, "status": comp.status,
-            "message": (f"{name} [{pass_name}]: FAIL\n  " + "\n  ".join(lines)) if lines else "",
-            "metrics": comp.metrics, "gates": comp.gates, "params": policy.params,
-            "overrides": policy.overrides, "images": {}, "near_threshold": comp.near_threshold,
-            "worker": "fuzz", "timings": {}}
+    return GoldenRecord(scene=name, pass_name=pass_name, nodeid=f"{fixture}::fuzz[{name}-{pass_name}]",
+                        fixture=fixture, chapter=chapter, status=comp.status,
+                        message=(f"{name} [{pass_name}]: FAIL\n  " + "\n  ".join(lines)) if lines else "",
+                        metrics=comp.metrics, gates=comp.gates, params=policy.params,
+                        overrides=policy.overrides, near_threshold=comp.near_threshold, worker="fuzz")
 
 
 def write_pages(report_dir: Path, verdicts: list[Verdict], info: dict) -> Path:
@@ -127,13 +127,12 @@ def write_pages(report_dir: Path, verdicts: list[Verdict], info: dict) -> Path:
     records, facts = [], {}
     for v in verdicts:
         for rec in v.records:
-            rec["images"], rec["diff_scale"] = report.write_comparison_images(
-                v.comparisons[rec["pass"]], report_dir, v.name, rec["pass"])
+            rec.images, rec.diff_scale = report.write_comparison_images(
+                v.comparisons[rec.pass_name], report_dir, v.name, rec.pass_name)
             records.append(rec)
+        scene = v.facts or SceneFacts(v.name)
         if not v.records:            # an error or invalid fixture: one record carrying the message
-            records.append({"scene": v.name, "pass": "gbuffer", "nodeid": v.name, "fixture": v.facts.get("fixture", ""),
-                            "chapter": v.facts.get("chapter", ""), "status": "error", "message": v.message,
-                            "metrics": {}, "gates": [], "params": {}, "overrides": {}, "images": {},
-                            "near_threshold": False, "worker": "fuzz", "timings": {}})
-        facts[v.name] = v.facts
+            records.append(GoldenRecord(scene=v.name, pass_name="gbuffer", nodeid=v.name, fixture=scene.fixture,
+                                        chapter=scene.chapter, status="error", message=v.message, worker="fuzz"))
+        facts[v.name] = scene
     return report.write_report(report_dir, records, [], info, facts)

@@ -20,6 +20,7 @@ import time
 from pathlib import Path
 
 from .json_values import json_restore, json_safe
+from .records import GoldenRecord
 
 #: Runs kept in the history file (older ones are dropped: the file stays bounded).
 MAX_RUNS = 50
@@ -64,33 +65,33 @@ def load(report_dir: Path) -> tuple[list[dict], str]:
     return runs, ""
 
 
-def _key(record: dict) -> str:
-    return f"{record['scene']}/{record['pass']}"
+def _key(record: GoldenRecord) -> str:
+    return f"{record.scene}/{record.pass_name}"
 
 
-def _headrooms(record: dict) -> dict[str, float]:
+def _headrooms(record: GoldenRecord) -> dict[str, float]:
     out = {}
-    for g in record.get("gates", []):
+    for g in record.gates:
         h = g.get("headroom")
         if g.get("threshold") is not None and isinstance(h, (int, float)) and not math.isnan(h):
             out[g["metric"]] = float(h)
     return out
 
 
-def verdict(record: dict) -> dict:
+def verdict(record: GoldenRecord) -> dict:
     """What the history keeps of one comparison: status, gating values and headrooms."""
-    gates = {g["metric"]: [g.get("value"), g.get("headroom")] for g in record.get("gates", [])
+    gates = {g["metric"]: [g.get("value"), g.get("headroom")] for g in record.gates
              if g.get("threshold") is not None}
-    return {"status": record["status"], "gates": gates}
+    return {"status": record.status, "gates": gates}
 
 
-def annotate(records: list[dict], runs: list[dict]) -> None:
+def annotate(records: list[GoldenRecord], runs: list[dict]) -> None:
     """Set ``since_last`` and ``trend`` on every record from the earlier ``runs``."""
     previous = runs[-1]["verdicts"] if runs else None
     recent = runs[-(TREND_RUNS - 1):]
     for r in records:
         key = _key(r)
-        now_pass = r["status"] == "pass"
+        now_pass = r.status == "pass"
         info = {"change": "", "moves": [], "failing_since": None,
                 "previous": None if previous is None else (previous.get(key) or {}).get("status")}
         if previous is not None:
@@ -118,18 +119,18 @@ def annotate(records: list[dict], runs: list[dict]) -> None:
                                           or abs(h - old[metric]) > HEADROOM_MOVE):
                         if h != old[metric]:
                             info["moves"].append({"metric": metric, "before": old[metric], "after": h})
-        r["since_last"] = info
+        r.since_last = info
         trend = {}
         for k, run in enumerate(recent + [{"verdicts": {key: verdict(r)}}]):
             for metric, (_, h) in run["verdicts"].get(key, {}).get("gates", {}).items():
                 if isinstance(h, (int, float)):
                     trend.setdefault(metric, []).append([k, h])
-        r["trend"] = {"runs": len(recent) + 1, "gates": trend}
+        r.trend = {"runs": len(recent) + 1, "gates": trend}
 
 
-def label(record: dict) -> str:
+def label(record: GoldenRecord) -> str:
     """" (new failure)", " (failing since T)", ... for the terminal; "" without history."""
-    info = record.get("since_last") or {}
+    info = record.since_last or {}
     change = info.get("change")
     if change == "newly failing":
         return " (new failure)"
@@ -140,13 +141,13 @@ def label(record: dict) -> str:
     return ""
 
 
-def changed(record: dict) -> bool:
+def changed(record: GoldenRecord) -> bool:
     """Whether the index's "changed since last run" filter shows this comparison."""
-    info = record.get("since_last") or {}
+    info = record.since_last or {}
     return info.get("change") in ("newly failing", "newly passing", "new") or bool(info.get("moves"))
 
 
-def append(report_dir: Path, runs: list[dict], records: list[dict], commit: str | None) -> Path:
+def append(report_dir: Path, runs: list[dict], records: list[GoldenRecord], commit: str | None) -> Path:
     """Add this run to the history (bounded to :data:`MAX_RUNS`), atomically."""
     run = {"time": time.strftime("%Y-%m-%d %H:%M:%S"), "commit": commit,
            "verdicts": {_key(r): verdict(r) for r in records}}

@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 
 from . import history
+from .records import GoldenRecord
 
 #: Worst first: a scene shows the first of these that any of its passes has.
 SEVERITY = ("error", "fail", "stale", "missing", "pass")
@@ -34,25 +35,25 @@ def ratio(gate: dict) -> float:
     return 1.0 - h
 
 
-def worst_gate(records: list[dict]) -> dict | None:
+def worst_gate(records: list[GoldenRecord]) -> dict | None:
     """The gating gate with the least headroom over the scene's passes, with its pass and
     ratio; None when no pass has a gating gate (missing golden, error)."""
     best = None
     for r in records:
-        for g in r.get("gates", []):
+        for g in r.gates:
             q = ratio(g)
             if math.isnan(q):
                 continue
             if best is None or q > best["ratio"]:
-                best = dict(g, ratio=q, **{"pass": r["pass"]})
+                best = dict(g, ratio=q, **{"pass": r.pass_name})
     return best
 
 
-def since(records: list[dict]) -> dict:
+def since(records: list[GoldenRecord]) -> dict:
     """Since when: ``text`` and a ``kind`` for the colour: "new failure", "failing since T",
     "newly passing", "new" (no earlier verdict) or ""; ``moves`` counts gates whose headroom
     moved since the last run."""
-    infos = [(r["status"], r.get("since_last") or {}) for r in records]
+    infos = [(r.status, r.since_last or {}) for r in records]
     changes = {i.get("change") for _, i in infos}
     moves = sum(len(i.get("moves") or []) for _, i in infos)
     if "newly failing" in changes:
@@ -70,21 +71,21 @@ def since(records: list[dict]) -> dict:
     return {"text": text, "kind": kind, "moves": moves}
 
 
-def scene_rows(records: list[dict]) -> list[dict]:
+def scene_rows(records: list[GoldenRecord]) -> list[dict]:
     """One row per scene, failures first (see the module docstring)."""
-    by_scene: dict[str, list[dict]] = {}
+    by_scene: dict[str, list[GoldenRecord]] = {}
     for r in records:
-        by_scene.setdefault(r["scene"], []).append(r)
+        by_scene.setdefault(r.scene, []).append(r)
     rows = []
     for name, recs in by_scene.items():
-        status = min((r["status"] for r in recs), key=SEVERITY.index)
+        status = min((r.status for r in recs), key=SEVERITY.index)
         worst = worst_gate(recs)
-        first = min(recs, key=lambda r: SEVERITY.index(r["status"]))
-        thumb = next((r for r in [first, *recs] if r.get("images", {}).get("impl")), None)
-        rows.append({"scene": name, "chapter": recs[0].get("chapter", ""), "status": status,
+        first = min(recs, key=lambda r: SEVERITY.index(r.status))
+        thumb = next((r for r in [first, *recs] if r.images.get("impl")), None)
+        rows.append({"scene": name, "chapter": recs[0].chapter, "status": status,
                      "group": GROUP.get(status, 0), "passes": recs, "worst": worst,
-                     "message": "" if worst else (first.get("message") or "").strip().split("\n")[0],
-                     "near": any(r.get("near_threshold") for r in recs),
+                     "message": "" if worst else (first.message or "").strip().split("\n")[0],
+                     "near": any(r.near_threshold for r in recs),
                      "since": since(recs), "changed": any(history.changed(r) for r in recs),
                      "thumb": thumb})
     rows.sort(key=lambda row: (row["group"], -_sortable(row["worst"]), row["scene"]))

@@ -16,6 +16,7 @@ import uuid
 from pathlib import Path
 
 from . import report
+from .records import GoldenRecord, SceneFacts, SuiteOutcome, keep_better_facts
 
 
 class MergeError(ValueError):
@@ -47,23 +48,24 @@ def merge(shard_dirs: list[Path], out_dir: Path) -> Path:
         raise MergeError(f"--out {out_dir}: is one of the shard folders; write the merged report "
                          f"to a folder of its own")
     shards = [_load(d) for d in shard_dirs]
-    records, tests, scenes, notes, timings = [], {}, {}, [], {}
+    records: list[GoldenRecord] = []
+    tests: dict[str, SuiteOutcome] = {}
+    scenes: dict[str, SceneFacts] = {}
+    notes, timings = [], {}
     owner: dict[tuple[str, str], Path] = {}
     for folder, data in zip(shard_dirs, shards):
-        for r in data["comparisons"]:
-            key = (r["scene"], r["pass"])
-            if key in owner:
-                raise MergeError(f"{folder}: {key[0]} [{key[1]}] is also in {owner[key]}; the "
+        for r in map(GoldenRecord.from_json, data["comparisons"]):
+            if r.key in owner:
+                raise MergeError(f"{folder}: {r.scene} [{r.pass_name}] is also in {owner[r.key]}; the "
                                  f"folders must come from disjoint shards of one run")
-            owner[key] = folder
-            r["message"] = r.get("message", "").replace(f"{folder}/scenes/", f"{out_dir}/scenes/")
+            owner[r.key] = folder
+            r.message = r.message.replace(f"{folder}/scenes/", f"{out_dir}/scenes/")
+            r.worst_headroom = None                 # recomputed by write_report
             records.append(r)
         for t in data.get("tests", []):
-            tests.setdefault(t["nodeid"], t)
+            tests.setdefault(t["nodeid"], SuiteOutcome.from_json(t))
         for name, facts in data.get("scenes", {}).items():
-            have = scenes.get(name, {})
-            if not have.get("sha256") or (not have.get("render") and facts.get("render")):
-                scenes[name] = facts
+            keep_better_facts(scenes, SceneFacts.from_json(name, facts))
         session = data.get("session", {})
         for note in session.get("notes", []):
             if note not in notes and not note.startswith(("To render the missing", "To re-render the stale",
@@ -78,18 +80,15 @@ def merge(shard_dirs: list[Path], out_dir: Path) -> Path:
             "workers": max(int(s.get("workers", 1)) for s in sessions), "shard": None,
             "merged_shards": len(shards), "timings": timings, "notes": notes,
             "empty_reason": " ".join(notes), "history": sessions[0].get("history")}
-    for r in records:
-        r.pop("worst_headroom", None)           # recomputed by write_report
 
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     tmp = out_dir.parent / f".{out_dir.name}.merge-{uuid.uuid4().hex[:8]}"
     try:
         tmp.mkdir()
-        for folder, data in zip(shard_dirs, shards):
-            for name in {r["scene"] for r in data["comparisons"]}:
-                src = folder / "img" / name
-                if src.is_dir():
-                    shutil.copytree(src, tmp / "img" / name, dirs_exist_ok=True)
+        for name, folder in {scene: folder for (scene, _), folder in owner.items()}.items():
+            src = folder / "img" / name
+            if src.is_dir():
+                shutil.copytree(src, tmp / "img" / name, dirs_exist_ok=True)
         report.write_report(tmp, records, list(tests.values()), info, scenes)
         out_dir.mkdir(exist_ok=True)
         report.publish(tmp, out_dir)

@@ -12,47 +12,40 @@ ini file's folder (pytest's rootdir without one).
 * Collection: each ``<scenes dir>/NAME.toml`` yields ``test_golden[NAME-gbuffer]``,
   ``test_golden[NAME-book]`` and, where the fixture has ``[pbr]``, ``test_golden[NAME-pbr]``
   (or the passes its ``[compare].passes`` lists); ``-k NAME`` selects scenes, ``-k book`` passes.
-* Each worker loads and renders a scene once (a small LRU cache; a scene's passes are adjacent
-  in the collection, so xdist's chunks keep them on one worker), reads its golden once.
+* Each worker loads and renders a scene once and reads its golden once (``cache.TimedCache``;
+  a scene's passes are adjacent in the collection, so xdist's chunks keep them on one worker).
 * Statuses: pass, fail, missing (no golden: fails and prints ``python -m reference render NAME``),
-  stale (scene sha256 differs from meta.json's: fails with its own status), error (the scene
-  does not load or impl raises). A session whose collection covered the scenes folder but that
-  found no fixture, or whose golden tests produced no comparison record, fails. Deselecting
-  every golden test on purpose (``-k``, or running only ``tests/chapters``) does not fail; the
-  terminal summary says that nothing was compared.
+  stale (``reference.goldens.golden_state``: the fixture or its tessellation changed; fails with
+  its own status), error (the scene does not load or impl raises). Each comparison is a
+  ``records.GoldenRecord``. A session that compared nothing fails or not by the rules of
+  ``bookkeeping.emptiness`` (deselecting every golden test on purpose does not fail).
 * Render statistics (``stats``, keys :data:`impl.scene.results.RENDER_STATS`, with ``stats["visibility"]`` of a ``[visibility]``
-  fixture) are kept per scene (``scenes[NAME]["render"]`` of results.json) and shown on the
-  scene page and, as the culled share, on the index.
-* xdist: every worker writes ``<report dir>/.parts/<worker>-<id>.json``; the controller merges
-  them into ONE report at session end.
+  fixture) are kept per scene (``records.SceneFacts.render``, ``scenes[NAME]["render"]`` of
+  results.json) and shown on the scene page and, as the culled share, on the index.
+* xdist: every worker writes its ``bookkeeping.Part`` to ``<report dir>/.parts/<worker>-<id>.json``;
+  the controller merges them into ONE report at session end.
 """
 from __future__ import annotations
 
 import importlib
-import json
-import math
 import os
 import re
 import shutil
 import time
-import uuid
-from collections import OrderedDict
+import traceback
 from pathlib import Path
 
-import numpy as np
 import pytest
 
-from impl.atomic import WriteError, write_text
+from impl.atomic import WriteError
 from impl.scene import SceneError, read_document
 from reference import project
-from reference.goldens import GoldenError, scene_content_sha256
+from reference.goldens import GoldenError, golden_state, nonfinite_pixels
 
-from . import history, options, report, shard
+from . import bookkeeping, history, options, report, shard
+from .cache import TimedCache
 from .compare import compare_pass
-
-#: Scenes, renders and goldens kept per worker; a scene's passes are adjacent in the
-#: collection, so a small cache gives one load/render/read per scene and bounded memory.
-RENDER_CACHE_SIZE = 4
+from .records import GoldenRecord, SceneFacts, SuiteOutcome
 
 
 #: The user property that marks a golden test's reports (its value: ``NAME-PASS``). Reports
@@ -173,24 +166,6 @@ def _load_callable(spec: str):
     return getattr(importlib.import_module(module), attr)
 
 
-def stale_reason(scene, golden) -> str:
-    """Why a golden no longer belongs to its scene ("" if it does): the fixture (or a file it
-    references) changed (``scene_sha256``), or the unchanged fixture now loads to different
-    arrays (``scene_content_sha256``, where the golden records it)."""
-    recorded = golden.meta.get("scene_sha256")
-    if recorded != scene.sha256:
-        return (f"the scene's sha256 {scene.sha256[:12]} differs from {golden.path}/meta.json's "
-                f"{str(recorded)[:12]}: the fixture or a mesh/texture it references changed after "
-                f"the golden was rendered")
-    if "scene_content_sha256" in golden.meta:
-        now = scene_content_sha256(scene)
-        if now != golden.meta["scene_content_sha256"]:
-            return (f"the fixture is unchanged but loads to different arrays (content sha256 "
-                    f"{now[:12]} vs meta.json's {golden.meta['scene_content_sha256'][:12]}): "
-                    f"impl.scene / impl.mesh tessellate it differently since the golden was rendered")
-    return ""
-
-
 def pbr_sampling(meta: dict) -> tuple[int | None, int | None]:
     """(spp, degrees of freedom of the variance estimate) of a golden's pbr pass: meta.json's
     ``pbr.spp`` (else ``spp``) and ``pbr.images - 1`` when the variance was estimated from
@@ -234,14 +209,13 @@ class Harness:
             raise pytest.UsageError(str(exc)) from None
         self.is_worker = hasattr(config, "workerinput")
         self.worker_id = config.workerinput["workerid"] if self.is_worker else "main"
-        self.records: dict[tuple[str, str], dict] = {}
-        self.scene_facts: dict[str, dict] = {}
-        self.timings = {k: 0.0 for k in ("scene loading", "impl renders", "golden reading",
-                                         "comparisons", "report images")}
-        self.renders: OrderedDict = OrderedDict()
-        self.scenes: dict[Path, object] = {}
-        self.goldens: dict[str, object] = {}
-        self.tests: dict[str, dict] = {}
+        self.records: dict[tuple[str, str], GoldenRecord] = {}
+        self.scene_facts: dict[str, SceneFacts] = {}
+        self.timings = {"comparisons": 0.0, "report images": 0.0}
+        self.scenes = TimedCache(lambda path: self._service("harness_scene_loader")(path, root=self.scenes_dir))
+        self.renders = TimedCache(lambda scene: self._service("harness_renderer")(scene))
+        self.goldens = TimedCache(lambda name: self._service("harness_golden_reader")(name, root=self.golden_dir))
+        self.tests: dict[str, SuiteOutcome] = {}
         self.golden_nodeids: set[str] = set()
         self.deselected = 0
         self.part_files: list[Path] = []
@@ -249,6 +223,10 @@ class Harness:
         self.t_start = time.perf_counter()
         self.notes: list[str] = []
         self.index_path: Path | None = None
+        self.merged = bookkeeping.Part(worker="merged")
+
+    def _service(self, ini: str):
+        return _load_callable(self.config.getini(ini))
 
     # ------------------------------------------------------------------ collection
     def pytest_report_header(self, config):
@@ -259,152 +237,6 @@ class Harness:
         if file_path.suffix == ".toml" and file_path.parent.resolve() == self.scenes_dir:
             return SceneFile.from_parent(parent, path=file_path)
         return None
-
-    # ------------------------------------------------------------------ services (cached)
-    def load_scene(self, path: Path):
-        if path not in self.scenes:
-            t = time.perf_counter()
-            loader = _load_callable(self.config.getini("harness_scene_loader"))
-            try:
-                self.scenes[path] = loader(path, root=self.scenes_dir)
-            finally:
-                self.timings["scene loading"] += time.perf_counter() - t
-            while len(self.scenes) > RENDER_CACHE_SIZE:
-                self.scenes.pop(next(iter(self.scenes)))
-        return self.scenes[path]
-
-    def render(self, scene):
-        key = str(scene.path)
-        if key in self.renders:
-            self.renders.move_to_end(key)
-            return self.renders[key], 0.0
-        t = time.perf_counter()
-        result = _load_callable(self.config.getini("harness_renderer"))(scene)
-        dt = time.perf_counter() - t
-        self.timings["impl renders"] += dt
-        self.renders[key] = result
-        while len(self.renders) > RENDER_CACHE_SIZE:
-            self.renders.popitem(last=False)
-        return result, dt
-
-    def golden(self, name: str):
-        if name not in self.goldens:
-            t = time.perf_counter()
-            reader = _load_callable(self.config.getini("harness_golden_reader"))
-            self.goldens[name] = reader(name, root=self.golden_dir)
-            self.timings["golden reading"] += time.perf_counter() - t
-            while len(self.goldens) > RENDER_CACHE_SIZE:
-                self.goldens.pop(next(iter(self.goldens)))
-        return self.goldens[name]
-
-    # ------------------------------------------------------------------ one golden test
-    def run_item(self, item: "GoldenItem") -> None:
-        name, pass_name = item.scene_name, item.pass_name
-        rel = os.path.relpath(item.path, self.config.rootpath)
-        record = {"scene": name, "pass": pass_name, "nodeid": item.nodeid, "fixture": rel,
-                  "chapter": item.raw.get("scene", {}).get("chapter", ""), "status": "error",
-                  "message": "", "metrics": {}, "gates": [], "params": {}, "overrides": {},
-                  "images": {}, "near_threshold": False, "worker": self.worker_id, "timings": {}}
-        self.records[(name, pass_name)] = record
-        facts = self.scene_facts.setdefault(name, {
-            "fixture": rel, "fixture_text": item.text, "chapter": record["chapter"],
-            "description": item.raw.get("scene", {}).get("description", ""),
-            "disabled": item.disabled, "golden_meta": None, "sha256": "", "render": None})
-        try:
-            if item.setup_error is not None:
-                raise item.setup_error
-            scene = self.load_scene(item.path)
-            facts["sha256"] = scene.sha256
-            policy = options.resolve(scene.compare, pass_name, rel)
-            record["params"], record["overrides"] = policy.params, policy.overrides
-            golden = self.golden(name)
-            facts["golden_meta"] = dict(golden.meta) if golden.exists else None
-            broken = self._nonfinite(golden, pass_name)
-            if broken:
-                record["message"] = (f"{name} [{pass_name}]: ERROR bad golden: {broken}.\n"
-                                     f"  Re-render it: python -m reference render {name}")
-                raise GoldenFailure(record["message"])
-            missing = self._missing(golden, pass_name)
-            if missing:
-                record["status"] = "missing"
-                record["message"] = (f"{name} [{pass_name}]: MISSING golden ({missing}).\n"
-                                     f"  Render it with:  python -m reference render {name}")
-                raise GoldenFailure(record["message"])
-            impl, dt = self.render(scene)
-            record["timings"]["render"] = dt
-            facts["render"] = report.render_facts(getattr(impl, "stats", {}), scene)
-            t = time.perf_counter()
-            spp, dof = pbr_sampling(golden.meta)
-            comp = compare_pass(pass_name, policy, impl, golden, ssaa=scene.image.ssaa,
-                                spp=spp, dof=dof, scene=scene)
-            record["timings"]["compare"] = time.perf_counter() - t
-            self.timings["comparisons"] += record["timings"]["compare"]
-            record.update(metrics=comp.metrics, gates=comp.gates, status=comp.status)
-            for gate in comp.gates:          # --junitxml carries them (record_property)
-                item.user_properties.append((f"{pass_name}.{gate['metric']}", gate["value"]))
-            t = time.perf_counter()
-            record["images"], record["diff_scale"] = report.write_comparison_images(
-                comp, self.stage_dir, name, pass_name)
-            self.timings["report images"] += time.perf_counter() - t
-            page = self.report_dir / "scenes" / f"{name}.html#{pass_name}"
-            reason = stale_reason(scene, golden)
-            if reason:
-                record["status"] = "stale"
-                verdict = "would pass" if comp.status == "pass" else "would fail: " + "; ".join(comp.failure_lines())
-                record["message"] = (
-                    f"{name} [{pass_name}]: STALE golden: {reason}.\n"
-                    f"  A stale golden is not a regression verdict: the picture may have changed on purpose.\n"
-                    f"  If the change was intended: python -m reference render {name}   (all: --stale)\n"
-                    f"  A regression is a FAIL against a fresh golden. Against this stale one it {verdict}.\n"
-                    f"  report: {page}")
-                raise GoldenFailure(record["message"])
-            record["near_threshold"] = comp.near_threshold
-            if comp.status != "pass":
-                record["message"] = (f"{name} [{pass_name}]: FAIL against its golden\n  "
-                                     + "\n  ".join(comp.failure_lines()) + f"\n  report: {page}")
-                raise GoldenFailure(record["message"])
-        except GoldenFailure:
-            raise
-        except GoldenError as exc:                  # meta.json unreadable: names file and fix
-            record["message"] = f"{name} [{pass_name}]: ERROR bad golden: {exc}"
-            raise GoldenFailure(record["message"]) from None
-        except KeyboardInterrupt:                   # not compared: the report says "K of N"
-            del self.records[(name, pass_name)]
-            raise
-        except Exception as exc:
-            record["status"] = "error"
-            record["message"] = f"{name} [{pass_name}]: ERROR {type(exc).__name__}: {exc}"
-            raise
-        finally:
-            item.user_properties.append(("golden_status", record["status"]))
-
-    @staticmethod
-    def _nonfinite(golden, pass_name: str) -> str:
-        """What in the golden files of ``pass_name`` is NaN or infinite ("" if nothing); only
-        G-buffer depth may be +inf (the background)."""
-        if pass_name == "gbuffer":
-            files = {k: ("gbuffer.exr", a) for k, a in (golden.gbuffer or {}).items()}
-        else:
-            keys = ["book"] if pass_name == "book" else ["pbr", "pbr_variance"]
-            files = {k: (f"{k}.exr", getattr(golden, k)) for k in keys}
-        for key, (filename, a) in files.items():
-            if a is None or a.dtype.kind != "f":
-                continue
-            bad = np.isnan(a) | (a == -np.inf) if key == "depth" else ~np.isfinite(a)
-            count = int(bad.reshape(a.shape[0], a.shape[1], -1).any(-1).sum())
-            if count:
-                where = f" in {key}" if pass_name == "gbuffer" else ""
-                return (f"{golden.path / filename}: {count} pixels are NaN or infinite{where} "
-                        f"(a golden must be finite; only depth may be +inf, on the background)")
-        return ""
-
-    @staticmethod
-    def _missing(golden, pass_name: str) -> str:
-        if not golden.exists:
-            return f"{golden.path}/meta.json not found"
-        need = {"gbuffer": ["gbuffer"], "book": ["book"], "pbr": ["pbr", "pbr_variance"]}[pass_name]
-        absent = [k for k in need if getattr(golden, k) is None]
-        return f"{golden.path}: no {', '.join(k + '.exr' for k in absent)}" if absent else ""
 
     @pytest.hookimpl(trylast=True)           # after -k / -m: balance what is left
     def pytest_collection_modifyitems(self, session, config, items):
@@ -426,6 +258,85 @@ class Harness:
     def pytest_deselected(self, items):
         self.deselected += sum(isinstance(i, GoldenItem) for i in items)
 
+    def pytest_collection_finish(self, session):
+        self.collected = sum(isinstance(i, GoldenItem) for i in session.items)
+
+    # ------------------------------------------------------------------ one golden test
+    def run_item(self, item: "GoldenItem") -> None:
+        name, pass_name = item.scene_name, item.pass_name
+        rel = os.path.relpath(item.path, self.config.rootpath)
+        chapter = item.raw.get("scene", {}).get("chapter", "")
+        record = GoldenRecord(scene=name, pass_name=pass_name, nodeid=item.nodeid, fixture=rel,
+                              chapter=chapter, worker=self.worker_id)
+        self.records[record.key] = record
+        facts = self.scene_facts.setdefault(name, SceneFacts(
+            name, fixture=rel, fixture_text=item.text, chapter=chapter, disabled=item.disabled,
+            description=item.raw.get("scene", {}).get("description", "")))
+        try:
+            if item.setup_error is not None:
+                raise item.setup_error
+            self._compare(item, record, facts)
+        except GoldenFailure:
+            raise
+        except GoldenError as exc:                  # meta.json unreadable: names file and fix
+            _fail(record, "error", f"ERROR bad golden: {exc}")
+        except KeyboardInterrupt:                   # not compared: the report says "K of N"
+            del self.records[record.key]
+            raise
+        except Exception as exc:
+            record.status = "error"
+            record.message = f"{name} [{pass_name}]: ERROR {type(exc).__name__}: {exc}"
+            raise
+        finally:
+            item.user_properties.append(("golden_status", record.status))
+
+    def _compare(self, item: "GoldenItem", record: GoldenRecord, facts: SceneFacts) -> None:
+        """Load, check the golden, render, compare, write the images; raise GoldenFailure
+        unless the comparison passes."""
+        name, pass_name = record.scene, record.pass_name
+        scene, _ = self.scenes(item.path, item.path)
+        facts.sha256 = scene.sha256
+        policy = options.resolve(scene.compare, pass_name, record.fixture)
+        record.params, record.overrides = policy.params, policy.overrides
+        golden, _ = self.goldens(name, name)
+        facts.golden_meta = dict(golden.meta) if golden.exists else None
+        broken = nonfinite_pixels(golden, pass_name)
+        if broken:
+            _fail(record, "error", f"ERROR bad golden: {broken}.\n"
+                                   f"  Re-render it: python -m reference render {name}")
+        state = golden_state(scene, golden, [pass_name])
+        if state.status in ("missing", "incomplete"):
+            _fail(record, "missing", f"MISSING golden ({state.reason}).\n"
+                                     f"  Render it with:  python -m reference render {name}")
+        impl, record.timings["render"] = self.renders(str(scene.path), scene)
+        facts.render = report.render_facts(getattr(impl, "stats", {}), scene)
+        t = time.perf_counter()
+        spp, dof = pbr_sampling(golden.meta)
+        comp = compare_pass(pass_name, policy, impl, golden, ssaa=scene.image.ssaa,
+                            spp=spp, dof=dof, scene=scene)
+        record.timings["compare"] = time.perf_counter() - t
+        self.timings["comparisons"] += record.timings["compare"]
+        record.metrics, record.gates, record.status = comp.metrics, comp.gates, comp.status
+        for gate in comp.gates:          # --junitxml carries them (record_property)
+            item.user_properties.append((f"{pass_name}.{gate['metric']}", gate["value"]))
+        t = time.perf_counter()
+        record.images, record.diff_scale = report.write_comparison_images(
+            comp, self.stage_dir, name, pass_name)
+        self.timings["report images"] += time.perf_counter() - t
+        page = self.report_dir / "scenes" / f"{name}.html#{pass_name}"
+        if state.status == "stale":
+            verdict = "would pass" if comp.status == "pass" else "would fail: " + "; ".join(comp.failure_lines())
+            _fail(record, "stale", (
+                f"STALE golden: {state.reason}.\n"
+                f"  A stale golden is not a regression verdict: the picture may have changed on purpose.\n"
+                f"  If the change was intended: python -m reference render {name}   (all: --stale)\n"
+                f"  A regression is a FAIL against a fresh golden. Against this stale one it {verdict}.\n"
+                f"  report: {page}"))
+        record.near_threshold = comp.near_threshold
+        if comp.status != "pass":
+            _fail(record, comp.status, "FAIL against its golden\n  " + "\n  ".join(comp.failure_lines())
+                  + f"\n  report: {page}")
+
     # ------------------------------------------------------------------ other tests' outcomes
     def pytest_runtest_logreport(self, report):
         if self.is_worker:
@@ -433,15 +344,7 @@ class Harness:
         if is_golden_report(report):
             self.golden_nodeids.add(report.nodeid)
             return
-        t = self.tests.setdefault(report.nodeid, {"nodeid": report.nodeid, "outcome": "passed",
-                                                  "duration": 0.0, "message": ""})
-        t["duration"] += report.duration
-        if report.when == "call" or report.outcome != "passed":
-            if report.outcome == "skipped" and t["outcome"] == "passed":
-                t["outcome"] = "skipped"
-            elif report.outcome == "failed":
-                t["outcome"] = "failed" if report.when == "call" else "error"
-                t["message"] = report.longreprtext[-2000:]
+        self.tests.setdefault(report.nodeid, SuiteOutcome(report.nodeid)).add(report)
 
     # ------------------------------------------------------------------ session end
     @pytest.hookimpl(tryfirst=True)
@@ -450,46 +353,30 @@ class Harness:
             shutil.rmtree(self.stage_dir, ignore_errors=True)    # left by a killed session
             self.stage_dir.mkdir(parents=True)
 
-    def pytest_collection_finish(self, session):
-        self.collected = sum(isinstance(i, GoldenItem) for i in session.items)
-
-    def _part(self) -> dict:
-        return {"worker": self.worker_id, "records": list(self.records.values()),
-                "deselected": self.deselected,
-                "scenes": self.scene_facts, "timings": self.timings}
+    def _part(self) -> bookkeeping.Part:
+        timings = {"scene loading": self.scenes.seconds, "impl renders": self.renders.seconds,
+                   "golden reading": self.goldens.seconds, **self.timings}
+        return bookkeeping.Part(self.worker_id, list(self.records.values()), dict(self.scene_facts),
+                                {k: timings[k] for k in bookkeeping.TIMINGS}, self.deselected)
 
     def pytest_sessionfinish(self, session, exitstatus):
         if self.config.option.collectonly:
             return
         if self.is_worker:
-            folder = self.stage_dir / ".parts"
-            folder.mkdir(parents=True, exist_ok=True)
-            part = folder / f"{self.worker_id}-{uuid.uuid4().hex[:8]}.json"
-            write_text(part, json.dumps(report.json_safe(self._part())))
-            self.config.workeroutput["harness_part"] = str(part)
+            self.config.workeroutput["harness_part"] = str(self._part().write(self.stage_dir / ".parts"))
             return
-        parts = [self._part()] + [report.json_restore(json.loads(p.read_text()))
-                                  for p in self.part_files if p.is_file()]
-        for p in self.part_files:
-            p.unlink(missing_ok=True)
-        if (self.stage_dir / ".parts").is_dir() and not any((self.stage_dir / ".parts").iterdir()):
-            (self.stage_dir / ".parts").rmdir()
-        records, scenes = [], {}
-        timings = {k: 0.0 for k in self.timings}
-        for part in parts:
-            records += part["records"]
-            for name, facts in part["scenes"].items():   # prefer the facts of a worker that rendered
-                have = scenes.get(name, {})
-                if not have.get("sha256") or (not have.get("render") and facts.get("render")):
-                    scenes[name] = facts
-            for k, v in part["timings"].items():
-                timings[k] = timings.get(k, 0.0) + v
-        deselected = max([self.deselected] + [part.get("deselected", 0) for part in parts])
-        failed = self._emptiness(records, session.exitstatus, deselected)
-        self.notes += report.fix_notes(records)
+        merged = self.merged = bookkeeping.merge_parts(
+            [self._part()] + bookkeeping.read_parts(self.part_files, self.stage_dir / ".parts"))
+        failed, notes = bookkeeping.emptiness(
+            collected=bookkeeping.scenes_in_collection(self.config.args, self.config.invocation_params.dir,
+                                                       self.scenes_dir),
+            scenes_dir=self.scenes_dir, golden_dir=self.golden_dir, golden_tests_ran=len(self.golden_nodeids),
+            records=len(merged.records), exitstatus=session.exitstatus, deselected=merged.deselected)
+        self.notes += notes + report.fix_notes(merged.records)
         runs, history_note = history.load(self.report_dir)
-        history.annotate(records, runs)
-        timings["numeric and other tests (sum of durations)"] = sum(t["duration"] for t in self.tests.values())
+        history.annotate(merged.records, runs)
+        timings = merged.timings
+        timings["numeric and other tests (sum of durations)"] = sum(t.duration for t in self.tests.values())
         timings["session wall"] = time.perf_counter() - self.t_start
         info = {"finished": time.strftime("%Y-%m-%d %H:%M:%S"), "workers": max(self.workers, 1),
                 "shard": "/".join(map(str, self.shard)) if self.shard else None,
@@ -498,106 +385,44 @@ class Harness:
                 "history": {"runs": len(runs), "note": history_note,
                             "previous": runs[-1].get("time") if runs else None}}
         if exitstatus == pytest.ExitCode.INTERRUPTED:
-            self.interrupted = info["interrupted"] = {"compared": len(records),
-                                                      "collected": max(self.collected, len(records))}
+            self.interrupted = info["interrupted"] = {"compared": len(merged.records),
+                                                      "collected": max(self.collected, len(merged.records))}
         t = time.perf_counter()
-        self.records_merged, self.timings_merged = records, timings
+        failed = self._write_report(merged, info, runs) or failed
+        timings["report pages"] = time.perf_counter() - t
+        session.exitstatus = bookkeeping.exit_status(session.exitstatus, failed)
+
+    def _write_report(self, merged: bookkeeping.Part, info: dict, runs: list[dict]) -> bool:
+        """Write and publish the report (and add this run to the history); True when it could
+        not be written (the previous report stays)."""
         try:
-            report.write_report(self.stage_dir, records, list(self.tests.values()), info, scenes)
+            report.write_report(self.stage_dir, merged.records, list(self.tests.values()), info, merged.scenes)
             self.index_path = report.publish(self.stage_dir, self.report_dir,
                                              partial=self.interrupted is not None)
             if self.interrupted is None:
-                history.append(self.report_dir, runs, records, history.git_commit(self.config.rootpath))
-        except WriteError as exc:  # a full disk, a read-only folder: one line, the old pages kept
-            shutil.rmtree(self.stage_dir, ignore_errors=True)
-            self.notes.append(f"FAILED: the report was not written: {exc}")
-            self.index_path, failed = self.report_dir / "index.html (not written)", True
-        except Exception:          # a report bug must fail the session loudly, not hide results
-            import traceback
-            shutil.rmtree(self.stage_dir, ignore_errors=True)    # the previous report stays
-            self.notes.append("FAILED: writing the report raised:\n" + traceback.format_exc())
-            self.index_path, failed = self.report_dir / "index.html (not written)", True
-        timings["report pages"] = time.perf_counter() - t
-        if failed and session.exitstatus in (pytest.ExitCode.OK, pytest.ExitCode.NO_TESTS_COLLECTED):
-            session.exitstatus = pytest.ExitCode.TESTS_FAILED
-
-    def _scenes_in_collection(self) -> bool:
-        invocation = self.config.invocation_params.dir
-        for arg in self.config.args:
-            p = (invocation / arg.split("::", 1)[0]).resolve()
-            if p == self.scenes_dir or p.parent == self.scenes_dir or self.scenes_dir.is_relative_to(p):
-                return True
-        return False
-
-    def _emptiness(self, records, exitstatus, deselected: int) -> bool:
-        """Decide whether "nothing was compared" fails the session (see the module docstring)."""
-        if not self._scenes_in_collection():
-            self.notes.append("Golden comparisons were not collected (the scenes folder is not "
-                              "among this run's paths).")
+                history.append(self.report_dir, runs, merged.records, history.git_commit(self.config.rootpath))
             return False
-        fixtures = sorted(self.scenes_dir.glob("*.toml")) if self.scenes_dir.is_dir() else []
-        if not fixtures:
-            self.notes.append(f"FAILED: no scene fixture (*.toml) in {self.scenes_dir}: nothing "
-                              f"was compared. Add fixtures or point --scenes-dir at them.")
-            return True
-        if not self.golden_nodeids:
-            if exitstatus in (pytest.ExitCode.INTERRUPTED, pytest.ExitCode.USAGE_ERROR,
-                              pytest.ExitCode.INTERNAL_ERROR):
-                self.notes.append("FAILED: the session was interrupted before any golden "
-                                  "comparison ran (see the errors above).")
-                return True
-            if deselected:
-                self.notes.append(f"Nothing was compared: all {deselected} golden tests of the "
-                                  f"{len(fixtures)} fixtures were deselected (-k/-m/--deselect) on purpose.")
-                return False
-            self.notes.append(f"FAILED: {len(fixtures)} fixtures in {self.scenes_dir} but no golden "
-                              f"test ran.")
-            return True
-        if not records:
-            self.notes.append(f"FAILED: {len(self.golden_nodeids)} golden tests ran but no "
-                              f"comparison record reached the controller (a worker crashed?).")
-            return True
-        fixtures_names = {p.stem for p in fixtures}
-        unused = sorted(p.name for p in self.golden_dir.iterdir()
-                        if p.is_dir() and not p.name.startswith(".") and p.name not in fixtures_names) \
-            if self.golden_dir.is_dir() else []
-        if unused:
-            self.notes.append(f"Unused goldens (no fixture in {self.scenes_dir}): {', '.join(unused)}; "
-                              f"delete them if their fixture was removed on purpose.")
-        if len(records) < len(self.golden_nodeids):
-            self.notes.append(f"FAILED: {len(self.golden_nodeids)} golden tests ran but only "
-                              f"{len(records)} comparison records were merged.")
-            return True
-        return False
+        except WriteError as exc:  # a full disk, a read-only folder: one line, the old pages kept
+            self.notes.append(f"FAILED: the report was not written: {exc}")
+        except Exception:          # a report bug must fail the session loudly, not hide results
+            self.notes.append("FAILED: writing the report raised:\n" + traceback.format_exc())
+        shutil.rmtree(self.stage_dir, ignore_errors=True)    # the previous report stays
+        self.index_path = self.report_dir / "index.html (not written)"
+        return True
 
     def pytest_terminal_summary(self, terminalreporter):
         if self.is_worker or self.index_path is None:
             return
-        tr = terminalreporter
-        tr.section("golden harness")
-        counts = {}
-        for r in self.records_merged:
-            counts[r["status"]] = counts.get(r["status"], 0) + 1
-        near = sum(1 for r in self.records_merged if r.get("near_threshold"))
-        tr.write_line("comparisons: " + (", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
-                                         or "none") + (f" (near threshold: {near})" if near else ""))
-        for note in self.notes:
-            tr.write_line(note)
-        failing = [r for r in self.records_merged if r["status"] != "pass"]
-        for r in sorted(failing, key=lambda r: (r["scene"], r["pass"])):
-            tr.write_line(f"  {r['status'].upper():<7} {r['scene']} [{r['pass']}]{history.label(r)}: "
-                          f"{self.report_dir / 'scenes' / (r['scene'] + '.html')}#{r['pass']}")
-        tr.write_line("time split (s; summed over workers): " + ", ".join(
-            f"{k} {v:.2f}" for k, v in self.timings_merged.items() if not math.isnan(v)))
-        if self.interrupted:
-            previous = self.report_dir / "index.html"
-            tr.write_line(f"interrupted: {self.interrupted['compared']} of "
-                          f"{self.interrupted['collected']} golden comparisons ran; partial "
-                          f"report: {self.index_path}")
-            tr.write_line(f"the previous complete report is kept: {previous}" if previous.is_file()
-                          else "there is no previous complete report")
-            return
-        tr.write_line(f"report: {self.index_path}")
+        terminalreporter.section("golden harness")
+        for line in bookkeeping.summary_lines(self.merged, self.notes, self.report_dir, self.index_path,
+                                              self.interrupted):
+            terminalreporter.write_line(line)
+
+
+def _fail(record: GoldenRecord, status: str, text: str) -> None:
+    """End a golden test: ``record`` gets ``status`` and the message ``NAME [PASS]: text``."""
+    record.status, record.message = status, f"{record.scene} [{record.pass_name}]: {text}"
+    raise GoldenFailure(record.message) from None
 
 
 class SceneFile(pytest.File):
@@ -644,7 +469,7 @@ class GoldenItem(pytest.Item):
     def repr_failure(self, excinfo, style=None):
         if isinstance(excinfo.value, (GoldenFailure, options.CompareOptionsError)):
             return str(excinfo.value)
-        if isinstance(excinfo.value, ValueError) and type(excinfo.value).__name__ == "SceneError":
+        if isinstance(excinfo.value, SceneError):
             return f"{self.scene_name}: scene fixture error: {excinfo.value}"
         return super().repr_failure(excinfo, style="short")
 

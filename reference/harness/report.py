@@ -28,8 +28,8 @@ from impl.atomic import write_text
 from . import history, images, index_rows
 from .json_values import json_restore, json_safe  # noqa: F401  (report.json_safe / json_restore)
 from .compare import Comparison
+from .records import STATUSES, GoldenRecord, SceneFacts, SuiteOutcome, worst_headroom
 
-STATUSES = ("pass", "fail", "missing", "stale", "error")
 GENERATED = ("index.html", "chapters.html", "results.json", "scenes", "img", ".parts",
              "browser-check.png", "interrupted")
 INDEX_PAGES = "index-[0-9]*.html"  # the index's pages after the first (index_rows.page_name)
@@ -88,12 +88,12 @@ def write_comparison_images(comp: Comparison, out_dir: Path, scene: str,
     return rel, scale
 
 
-def fix_notes(records: list[dict]) -> list[str]:
+def fix_notes(records: list[GoldenRecord]) -> list[str]:
     """The commands that make the missing goldens and re-render the stale ones."""
     notes = []
     for status, what in (("missing", "render the missing goldens"),
                          ("stale", "re-render the stale goldens (after checking the change was intended)")):
-        names = sorted({r["scene"] for r in records if r["status"] == status})
+        names = sorted({r.scene for r in records if r.status == status})
         if names:
             notes.append(f"To {what}: python -m reference render {' '.join(names)}")
     return notes
@@ -182,27 +182,22 @@ def _env():
     return env
 
 
-def worst_headroom(record: dict) -> float:
-    heads = [g["headroom"] for g in record.get("gates", []) if g["threshold"] is not None]
-    return min(heads) if heads else math.nan
-
-
 CHAPTER_FILE = re.compile(r"(?:^|/)test_ch(\d+)_[^/]*\.py$")
 
 
-def group_tests(tests: list[dict]) -> list[dict]:
+def group_tests(tests: list[SuiteOutcome]) -> list[dict]:
     """Group test outcomes: per chapter for ``test_chNN_*.py`` files, per folder otherwise."""
     groups: dict[tuple, dict] = {}
     for t in tests:
-        path = t["nodeid"].split("::", 1)[0]
+        path = t.nodeid.split("::", 1)[0]
         m = CHAPTER_FILE.search(path)
         key = (0, int(m.group(1)), "") if m else (1, 0, str(Path(path).parent))
         g = groups.setdefault(key, {"title": f"chapter {int(m.group(1))}" if m else f"{Path(path).parent}",
                                     "files": set(), "passed": 0, "failed": 0, "skipped": 0,
                                     "duration": 0.0, "failures": []})
         g["files"].add(path)
-        g["duration"] += t.get("duration", 0.0)
-        outcome = t["outcome"]
+        g["duration"] += t.duration
+        outcome = t.outcome
         if outcome == "passed":
             g["passed"] += 1
         elif outcome == "skipped":
@@ -218,8 +213,8 @@ def group_tests(tests: list[dict]) -> list[dict]:
     return out
 
 
-def write_report(out_dir: Path, records: list[dict], tests: list[dict], session: dict,
-                 scenes: dict[str, dict]) -> Path:
+def write_report(out_dir: Path, records: list[GoldenRecord], tests: list[SuiteOutcome], session: dict,
+                 scenes: dict[str, SceneFacts]) -> Path:
     """Write index.html, one page per scene, chapters.html and results.json; returns the
     index path. ``records`` are the per scene x pass results, ``tests`` the outcomes of the
     other tests, ``scenes`` per-scene facts (fixture text, golden meta, disabled passes)."""
@@ -228,38 +223,33 @@ def write_report(out_dir: Path, records: list[dict], tests: list[dict], session:
     (out_dir / "scenes").mkdir(exist_ok=True)
     env = _env()
     order = {p: k for k, p in enumerate(("gbuffer", "book", "pbr"))}
-    records = sorted(records, key=lambda r: (r["scene"], order.get(r["pass"], 9)))
-    tests = sorted(tests, key=lambda t: t["nodeid"])        # one order, however the run was split
+    records = sorted(records, key=lambda r: (r.scene, order.get(r.pass_name, 9)))
+    tests = sorted(tests, key=lambda t: t.nodeid)        # one order, however the run was split
     scenes = dict(sorted(scenes.items()))
     for r in records:
-        r["worst_headroom"] = worst_headroom(r)
-    counts = Counter(r["status"] for r in records)
+        r.worst_headroom = worst_headroom(r)
+    counts = Counter(r.status for r in records)
     counts = {st: counts.get(st, 0) for st in STATUSES}
-    counts["near"] = sum(1 for r in records if r.get("near_threshold"))
+    counts["near"] = sum(1 for r in records if r.near_threshold)
     common = {"root": "", "panel_width": PANEL_WIDTH}
     screenshot = "browser-check.png" if (out_dir / "browser-check.png").exists() else None
 
     by_scene = defaultdict(list)
     for r in records:
-        by_scene[r["scene"]].append(r)
+        by_scene[r.scene].append(r)
     gradients = {"diverging": images.css_gradient(images.DIVERGING),
                  "gray": images.css_gradient(images.GRAY), "magma": images.css_gradient(images.MAGMA)}
     scene_tpl = env.get_template("scene.html")
     for name, recs in by_scene.items():
-        facts = scenes.get(name, {})
-        scene = {"name": name, "description": facts.get("description", ""),
-                 "chapter": facts.get("chapter", recs[0].get("chapter", "")),
-                 "fixture": facts.get("fixture", ""), "fixture_text": facts.get("fixture_text", ""),
-                 "golden_meta": facts.get("golden_meta") or {}, "sha256": facts.get("sha256", ""),
-                 "disabled": facts.get("disabled", []), "render": facts.get("render")}
-        html = scene_tpl.render(common | {"root": "../"}, scene=scene, records=recs,
+        facts = scenes.get(name) or SceneFacts(name, chapter=recs[0].chapter)
+        html = scene_tpl.render(common | {"root": "../"}, scene=facts, records=recs,
                                 gradients=gradients, classes=images.GBUFFER_CLASSES)
         write_text(out_dir / "scenes" / f"{name}.html", html)
 
     timings = dict(session.get("timings", {}))
     session = dict(session, timings=timings)
     rows = index_rows.scene_rows(records)
-    culling = {name: culling_badge(facts.get("render")) for name, facts in scenes.items()}
+    culling = {name: culling_badge(facts.render) for name, facts in scenes.items()}
     index_tpl = env.get_template("index.html")
     for page in index_rows.pages(rows):
         write_text(out_dir / page["name"], index_tpl.render(
@@ -273,7 +263,9 @@ def write_report(out_dir: Path, records: list[dict], tests: list[dict], session:
         common, groups=groups, totals=totals))
 
     timings["report writing"] = time.perf_counter() - t0
-    results = {"session": session, "counts": counts, "comparisons": records,
-               "tests": tests, "scenes": scenes}
+    results = {"session": session, "counts": counts, "comparisons": [r.to_json() for r in records],
+               "tests": [t.to_json() for t in tests],
+               "scenes": {name: facts.to_json() for name, facts in scenes.items()}}
     write_text(out_dir / "results.json", json.dumps(json_safe(results), indent=1))
     return out_dir / "index.html"
+

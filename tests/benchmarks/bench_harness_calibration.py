@@ -24,7 +24,8 @@ from impl.scene import list_fixtures, load_scene  # noqa: E402
 from reference.goldens import read_golden  # noqa: E402
 from reference.harness import options  # noqa: E402
 from reference.harness.compare import compare_pass  # noqa: E402
-from reference.harness.plugin import pbr_sampling, stale_reason  # noqa: E402
+from reference.goldens import golden_state  # noqa: E402
+from reference.harness.plugin import pbr_sampling  # noqa: E402
 from builders import CASES, CONTROLS  # noqa: E402
 
 
@@ -42,7 +43,7 @@ def main():
     for path in list_fixtures(ROOT / "tests" / "scenes"):
         scene = load_scene(path)
         golden = read_golden(scene.name, root=args.golden_dir)
-        if not golden.exists or stale_reason(scene, golden):
+        if golden_state(scene, golden).status != "ok":
             print(f"(no fresh golden for {scene.name}: skipped)")
             continue
         passes = options.active_passes(scene.compare, scene.pbr is not None)

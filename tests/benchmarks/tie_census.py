@@ -22,7 +22,7 @@ from impl.scene import list_fixtures, load_scene  # noqa: E402
 from reference.goldens import read_golden  # noqa: E402
 from reference.harness import options  # noqa: E402
 from reference.harness.compare import _angle_deg, pass_ties, stable_mask  # noqa: E402
-from reference.harness.plugin import stale_reason  # noqa: E402
+from reference.goldens import golden_state  # noqa: E402
 
 COLUMNS = ("id_mismatch", "depth_bad", "normal_bad", "uv_bad", "albedo_bad",
            "book max_abs_error_stable", "book over_tolerance", "book mean/ssim")
@@ -60,7 +60,7 @@ def main():
     for path in list_fixtures(ROOT / "tests" / "scenes"):
         scene = load_scene(path)
         golden = read_golden(scene.name, root=args.golden_dir)
-        if not golden.exists or stale_reason(scene, golden) or golden.gbuffer is None:
+        if golden_state(scene, golden).status != "ok" or golden.gbuffer is None:
             skipped.append(scene.name)
             continue
         rows.append((scene.name, census(scene, golden, render(scene))))

@@ -10,6 +10,7 @@ import numpy as np
 from reference.exr import write_rgb_exr
 from reference.goldens import read_golden
 from reference.harness import history
+from reference.harness.records import GoldenRecord
 
 from builders import add_scene, results
 
@@ -93,8 +94,8 @@ def test_a_corrupt_history_is_set_aside_and_the_run_still_reports(project):
 
 
 def test_the_history_is_bounded_atomic_and_names_the_commit(tmp_path):
-    records = [{"scene": "s", "pass": "book", "status": "pass",
-                "gates": [{"metric": "ssim", "threshold": 0.999, "value": 1.0, "headroom": 1.0}]}]
+    records = [GoldenRecord(scene="s", pass_name="book", status="pass",
+                            gates=[{"metric": "ssim", "threshold": 0.999, "value": 1.0, "headroom": 1.0}])]
     runs = []
     for _ in range(history.MAX_RUNS + 7):
         history.append(tmp_path, runs, records, "abc123")

@@ -6,6 +6,7 @@ import math
 import re
 
 from reference.harness import index_rows, report
+from reference.harness.records import GoldenRecord
 import synthetic_report
 
 
@@ -16,9 +17,8 @@ def gate(metric, value, threshold, best=0.0, bound="max"):
 
 
 def rec(scene, pass_name, status, gates=(), change="", since=None, moves=(), images=None):
-    return {"scene": scene, "pass": pass_name, "status": status, "gates": list(gates), "message": "",
-            "images": images or {}, "near_threshold": False, "chapter": 15,
-            "since_last": {"change": change, "failing_since": since, "moves": list(moves)}}
+    return GoldenRecord(scene=scene, pass_name=pass_name, status=status, gates=list(gates), images=images or {},
+                        chapter=15, since_last={"change": change, "failing_since": since, "moves": list(moves)})
 
 
 def test_the_ratio_is_the_share_of_the_allowed_error_used():
@@ -42,7 +42,7 @@ def test_one_row_per_scene_failures_first_the_worst_first():
         rec("d_nogolden", "book", "missing"),
         rec("e_error", "book", "error", change="new"),
     ]
-    records[-1]["message"] = "compare.book.ssimm: expected one of the keys\nmore"
+    records[-1].message = "compare.book.ssimm: expected one of the keys\nmore"
     rows = index_rows.scene_rows(records)
     assert [r["scene"] for r in rows] == ["e_error", "c_worse", "b_bad", "d_nogolden", "a_pass"]
     assert [r["status"] for r in rows] == ["error", "fail", "fail", "missing", "pass"]
@@ -54,8 +54,8 @@ def test_one_row_per_scene_failures_first_the_worst_first():
     assert worse["since"]["text"] == "failing since 2026-12-01 09:00:00"          # the earliest streak
     assert (bad["worst"]["pass"], bad["worst"]["metric"], bad["worst"]["ratio"]) == ("book", "mean_abs_error", 2.0)
     assert bad["since"] == {"text": "new failure", "kind": "new-failure", "moves": 0}
-    assert bad["thumb"]["pass"] == "book"                                       # the failing pass's picture
-    assert ok["since"]["text"] == "newly passing" and ok["thumb"]["pass"] == "gbuffer"
+    assert bad["thumb"].pass_name == "book"                                       # the failing pass's picture
+    assert ok["since"]["text"] == "newly passing" and ok["thumb"].pass_name == "gbuffer"
     assert ok["worst"]["ratio"] == 0.5
 
 

@@ -19,10 +19,10 @@ import pytest
 from builders import CASES, CONTROLS
 from impl.render import render
 from impl.scene import load_scene
-from reference.goldens import read_golden
+from reference.goldens import golden_state, read_golden
 from reference.harness import options
 from reference.harness.compare import compare_pass
-from reference.harness.plugin import pbr_sampling, stale_reason
+from reference.harness.plugin import pbr_sampling
 
 
 @pytest.fixture(scope="module")
@@ -33,7 +33,7 @@ def loaded(request):
     for name in CASES:
         scene = load_scene(harness.scenes_dir / f"{name}.toml")
         golden = read_golden(name, root=harness.golden_dir)
-        if not golden.exists or stale_reason(scene, golden):
+        if golden_state(scene, golden).status != "ok":
             pytest.fail(f"negative controls need a fresh golden of {name} in {harness.golden_dir}: "
                         f"run  python -m reference render {name}")
         out[name] = (scene, golden, render(scene))

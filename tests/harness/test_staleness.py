@@ -1,24 +1,68 @@
 """A stale golden names its reason: the fixture bytes changed (scene_sha256), or the unchanged
-fixture now loads to different arrays (scene_content_sha256, e.g. new tessellation code)."""
+fixture now loads to different arrays (scene_content_sha256, e.g. new tessellation code).
+``reference.goldens.golden_state`` is the one rule, for the harness (one pass) and for
+``python -m reference render --missing / --stale`` (``golden_status``)."""
+from pathlib import Path
 from types import SimpleNamespace
 
+import numpy as np
 from impl.scene import load_scene
-from reference.goldens import scene_content_sha256
-from reference.harness.plugin import pbr_sampling, stale_reason
+from impl.scene.results import GBUFFER_CHANNELS
+from reference.goldens import (Golden, GoldenState, golden_state, golden_status, scene_content_sha256,
+                              write_golden_folder)
+from reference.harness.plugin import pbr_sampling
 
 
-def golden(meta):
-    return SimpleNamespace(meta=meta, path="golden/x")
+def golden(meta, **images):
+    """A golden of ch15_sphere_lit with ``meta`` and its gbuffer and book images (or ``images``)."""
+    images = {"gbuffer": {"depth": np.ones((2, 2), np.float32)}, "book": np.zeros((2, 2, 3), np.float32)} | images
+    return Golden(name="x", path=Path("golden/x"), meta=meta, **images)
+
+
+def reason(scene, g):
+    state = golden_state(scene, g)
+    return "" if state.status in ("ok", "unhashed") else state.reason
 
 
 def test_stale_reasons(scenes_dir):
     scene = load_scene(scenes_dir / "ch15_sphere_lit.toml")
     content = scene_content_sha256(scene)
-    assert stale_reason(scene, golden({"scene_sha256": scene.sha256, "scene_content_sha256": content})) == ""
-    assert stale_reason(scene, golden({"scene_sha256": scene.sha256})) == ""     # older goldens
-    assert "fixture or a mesh/texture" in stale_reason(scene, golden({"scene_sha256": "0" * 64}))
-    reason = stale_reason(scene, golden({"scene_sha256": scene.sha256, "scene_content_sha256": "f" * 64}))
-    assert "fixture is unchanged but loads to different arrays" in reason
+    assert reason(scene, golden({"scene_sha256": scene.sha256, "scene_content_sha256": content})) == ""
+    assert reason(scene, golden({"scene_sha256": scene.sha256})) == ""     # older goldens
+    assert "fixture or a mesh/texture" in reason(scene, golden({"scene_sha256": "0" * 64}))
+    stale = reason(scene, golden({"scene_sha256": scene.sha256, "scene_content_sha256": "f" * 64}))
+    assert "fixture is unchanged but loads to different arrays" in stale
+
+
+def test_golden_state_checks_in_order_and_golden_status_maps_it(scenes_dir, tmp_path):
+    """missing (no meta.json) before incomplete (an image of a checked pass absent) before stale
+    before unhashed (a golden older than the content hash); the harness checks one pass, the
+    CLI every pass of the scene and re-renders all but ok and missing."""
+    scene = load_scene(scenes_dir / "ch15_sphere_lit.toml")
+    fresh = {"scene_sha256": scene.sha256, "scene_content_sha256": scene_content_sha256(scene)}
+    assert golden_state(scene, golden({}, book=None)) == GoldenState("missing", "golden/x/meta.json not found")
+    assert golden_state(scene, golden({"scene_sha256": "0" * 64}, book=None)) == \
+        GoldenState("incomplete", "golden/x: no book.exr")
+    assert golden_state(scene, golden(fresh, book=None), ["gbuffer"]).status == "ok"   # one pass checked
+    assert golden_state(scene, golden({"scene_sha256": "0" * 64})).status == "stale"
+    assert golden_state(scene, golden({"scene_sha256": scene.sha256})).status == "unhashed"
+    assert golden_state(scene, golden(fresh)) == GoldenState("ok")
+    pbr = SimpleNamespace(**{**scene.__dict__, "pbr": object()})       # a [pbr] scene needs pbr.exr too
+    assert golden_state(pbr, golden(fresh)).reason == "golden/x: no pbr.exr, pbr_variance.exr"
+    assert [GoldenState(s).needs_render for s in ("ok", "missing", "incomplete", "stale", "unhashed")] == \
+        [False, False, True, True, True]
+    # golden_status reads the folder: missing, ok, then stale for an absent or unreadable image
+    assert golden_status(scene, tmp_path) == "missing"
+    gbuffer = {name: np.zeros((2, 2, len(ch.components)) if ch.components else (2, 2), ch.dtype)
+               for name, ch in GBUFFER_CHANNELS.items()}
+    (tmp_path / scene.name).mkdir()
+    write_golden_folder(tmp_path / scene.name, gbuffer=gbuffer, book=np.zeros((2, 2, 3), np.float32),
+                        meta=fresh, preview=np.zeros((2, 2, 3), np.uint8))
+    assert golden_status(scene, tmp_path) == "ok"
+    (tmp_path / scene.name / "book.exr").write_bytes(b"not an EXR")
+    assert golden_status(scene, tmp_path) == "stale"
+    (tmp_path / scene.name / "book.exr").unlink()
+    assert golden_status(scene, tmp_path) == "stale"
 
 
 def test_pbr_sampling_from_meta():

@@ -14,10 +14,9 @@ import pytest
 
 from impl.render import render
 from impl.scene import load_scene
-from reference.goldens import read_golden
+from reference.goldens import golden_state, read_golden
 from reference.harness import images, options
 from reference.harness.compare import CLASS_TIE, compare_pass, gbuffer_metrics
-from reference.harness.plugin import stale_reason
 from reference.harness.ties import edge_distances_px, find_ties, subsample_ties
 
 TIE_FIXTURES = {
@@ -42,7 +41,7 @@ def loaded(request):
     for name in list(TIE_FIXTURES) + ["ch15_tie_depth_order"]:
         scene = load_scene(harness.scenes_dir / f"{name}.toml")
         golden = read_golden(name, root=harness.golden_dir)
-        if not golden.exists or stale_reason(scene, golden):
+        if golden_state(scene, golden).status != "ok":
             pytest.fail(f"tie tests need a fresh golden of {name}: run  python -m reference render {name}")
         out[name] = (scene, golden, render(scene))
     return out
@@ -208,14 +207,13 @@ def test_report_page_shows_the_tie_class_and_count(loaded, tmp_path):
     the class and the panel title gives the count."""
     import OpenImageIO as oiio
     from reference.harness import report
+    from reference.harness.records import GoldenRecord
 
     scene, golden, impl = loaded["ch15_tie_floor_edge"]
     comp = compare_pass("gbuffer", options.resolve({}, "gbuffer"), impl, golden, flip=False, scene=scene)
     imgs, scale = report.write_comparison_images(comp, tmp_path, scene.name, "gbuffer")
-    record = {"scene": scene.name, "pass": "gbuffer", "status": comp.status, "metrics": comp.metrics,
-              "gates": comp.gates, "params": {}, "overrides": {}, "images": imgs, "diff_scale": scale,
-              "message": "", "near_threshold": False, "nodeid": "n", "fixture": "f", "chapter": 15,
-              "timings": {}}
+    record = GoldenRecord(scene=scene.name, pass_name="gbuffer", status=comp.status, metrics=comp.metrics,
+                          gates=comp.gates, images=imgs, diff_scale=scale, nodeid="n", fixture="f", chapter=15)
     report.write_report(tmp_path, [record], [], {"timings": {}, "workers": 1, "finished": "now", "notes": []}, {})
     html = (tmp_path / "scenes" / f"{scene.name}.html").read_text()
     assert f"({comp.metrics['tie_pixels']} tie pixels excused)" in html and "tie (excused)" in html

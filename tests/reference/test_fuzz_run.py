@@ -99,4 +99,4 @@ def test_the_judge_gives_the_harness_verdict_on_tie_fixtures(name, scenes_dir):
     from reference.fuzz.judge import judge
     verdict = judge(scenes_dir / f"{name}.toml", scenes_dir)
     assert verdict.status == "pass", verdict.summary()
-    assert {r["pass"] for r in verdict.records} == {"gbuffer", "book"}
+    assert {r.pass_name for r in verdict.records} == {"gbuffer", "book"}
