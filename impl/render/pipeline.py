@@ -47,10 +47,21 @@ def _submitted(scene, objects):
     return order
 
 
-def _sample_buffers(height, width) -> SampleBuffers:
-    """Depth / triangle / barycentric buffers of one sample grid, cleared."""
-    return SampleBuffers(np.full((height, width), np.inf), np.full((height, width), -1, np.int32),
-                         np.zeros((height, width)), np.zeros((height, width)))
+def _sample_buffers(height, width, threads=1) -> SampleBuffers:
+    """Depth / triangle / barycentric buffers of one sample grid, cleared (big grids by
+    ``threads`` threads, a run of rows each)."""
+    if not worth_threads(threads, samples=height * width):
+        return SampleBuffers(np.full((height, width), np.inf), np.full((height, width), -1, np.int32),
+                             np.zeros((height, width)), np.zeros((height, width)))
+    depth, tri = np.empty((height, width)), np.empty((height, width), np.int32)
+
+    def clear(g):
+        rows = slice(g * height // threads, (g + 1) * height // threads)
+        depth[rows], tri[rows] = np.inf, -1
+
+    list(executor(threads).map(clear, range(threads)))
+    # the barycentrics are read only where a triangle was drawn (and written there with it)
+    return SampleBuffers(depth, tri, np.empty((height, width)), np.empty((height, width)))
 
 
 def _fragments(capacity) -> Fragments:
@@ -172,7 +183,7 @@ def _render(scene, ssaa, objects, gbuffer, threads) -> RenderResult:
 
     wn, hn = width * n_ss, height * n_ss
     viewport = Viewport(directx, n_ss, np.array([0, 0, width, height], np.int64))
-    buf = _sample_buffers(hn, wn)
+    buf = _sample_buffers(hn, wn, threads)
     drawn, _, _ = _raster(frame, frame.opaque, buf, viewport, threads=threads)
     frags = None
     if len(frame.transparent):
@@ -202,7 +213,7 @@ def _render(scene, ssaa, objects, gbuffer, threads) -> RenderResult:
     t4 = time.perf_counter()
     if n_ss != 1 and gbuffer:  # the G-buffer at pixel centres (its colour is discarded)
         centres = Viewport(directx, 1, viewport.scissor)
-        buf = _sample_buffers(height, width)
+        buf = _sample_buffers(height, width, threads)
         _raster(frame, frame.opaque, buf, centres, threads=threads)
         _shade_samples(frame, lit, buf, np.empty((height * width, 3), np.float32), g, threads)
     g_dict = _gbuffer_dict(g, height, width) if gbuffer else {}

@@ -6,10 +6,10 @@ the same order as in one pass over all of them, so depth ties and the G-buffer c
 
 Steps, each split over the threads: the vertex setup (outcodes and projection, over vertex
 ranges); binning (over runs of the triangle list: trivial reject, cull and the triangle's sample
-rows, then the bands it touches), an exclusive prefix sum of the per-run counts, and the scatter
-of each run's triangles into every thread's list (so each list keeps the pass's order); then the
-rasterisation of each thread's list into its own bands. Binning costs one pass over the
-triangles split between the threads instead of every thread walking all of them.
+rows, then the bands it touches), which appends each triangle to one list per (run, thread) it
+reaches; then each thread rasterises its lists of run 0, run 1, ... in turn into its own bands,
+which keeps the pass's order. Binning costs one pass over the triangles split between the
+threads instead of every thread walking all of them.
 """
 from __future__ import annotations
 
@@ -21,18 +21,17 @@ from impl.render.raster import (ROW_BAND, RasterPass, culled, new_polygon, new_s
                                 rasterize_rows, sample_rows, sample_window, setup_vertices,
                                 signed_area, trivially_rejected)
 
-__all__ = ["bin_triangles", "rasterize_threaded", "scatter_bins"]
+__all__ = ["bin_triangles", "rasterize_threaded"]
 
 
 @njit(cache=True, error_model="numpy", nogil=True, _nrt=False)
-def bin_triangles(tris, tri_obj, obj_int, tri_list, screen, window, threads, k0, k1, first, last, counts):
-    """The bands of the triangles ``tri_list[k0:k1]`` as ``first[k]..last[k]`` (empty when
-    ``last < first``: rejected or culled, never drawn), and ``counts[g]`` += 1 for each thread g
-    whose bands b (b % threads == g) that range reaches. A triangle inside the view volume gets
-    the bands of the sample rows it can cover, or, covering none, the band of the thread that
-    counts it (the owner of its first row, as :func:`impl.render.raster.rasterize_rows` decides);
-    a triangle that needs clipping goes to every thread (its rows are known only after
-    clipping). At most ``threads`` consecutive bands are kept: they already reach every thread."""
+def bin_triangles(tris, tri_obj, obj_int, tri_list, screen, window, threads, k0, k1, lists, counts):
+    """Append each triangle of ``tri_list[k0:k1]``, in order, to ``lists[g]`` (``counts[g]`` =
+    how many so far) for every thread g whose bands (b % threads == g) it can reach; rejected
+    and culled triangles (never drawn) to none. A triangle inside the view volume reaches the
+    bands of the sample rows it can cover, or, covering none, the band of the thread that counts
+    it (the owner of its first row, as :func:`impl.render.raster.rasterize_rows` decides); a
+    triangle that needs clipping goes to every thread (its rows are known only after clipping)."""
     for k in range(k0, k1):
         t = tri_list[k]
         ia, ib, ic = tris[t, 0], tris[t, 1], tris[t, 2]
@@ -46,24 +45,16 @@ def bin_triangles(tris, tri_obj, obj_int, tri_list, screen, window, threads, k0,
             x, y = screen.x, screen.y
             if not culled(signed_area(x[ia], y[ia], x[ib], y[ib], x[ic], y[ic]), obj_int[tri_obj[t], O_CULL]):
                 lo, hi = sample_rows(y[ia], y[ib], y[ic], window)
-                if lo <= hi:
+                if lo <= hi:     # at most `threads` consecutive bands: they already reach every thread
                     lo_band, hi_band = lo // ROW_BAND, min(hi // ROW_BAND, lo // ROW_BAND + threads - 1)
                 else:
                     lo_band = hi_band = min(max(lo, window[1]), window[3] - 1) // ROW_BAND
-        first[k], last[k] = lo_band, hi_band
-        for band in range(lo_band, hi_band + 1):
-            counts[band % threads] += 1
-
-
-@njit(cache=True, error_model="numpy", nogil=True, _nrt=False)
-def scatter_bins(tri_list, first, last, threads, k0, k1, starts, out):
-    """Append each triangle of ``tri_list[k0:k1]`` to the list of every thread its bands
-    ``first[k]..last[k]`` reach: ``out[starts[g]]``, then ``starts[g]`` += 1 (in list order)."""
-    for k in range(k0, k1):
-        for band in range(first[k], last[k] + 1):
-            g = band % threads
-            out[starts[g]] = tri_list[k]
-            starts[g] += 1
+        if hi_band >= lo_band:
+            g = lo_band % threads
+            for _ in range(hi_band - lo_band + 1):     # bands lo_band.. belong to g, g + 1, ...
+                lists[g, counts[g]] = t
+                counts[g] += 1
+                g = g + 1 if g + 1 < threads else 0
 
 
 def _runs(n, parts):
@@ -80,20 +71,20 @@ def rasterize_threaded(geometry, materials, tri_list, viewport, buf, marks, pool
     list(pool.map(lambda r: setup_vertices(geometry.clip, viewport.directx, wn, hn, screen, r[0], r[1]),
                   _runs(nv, threads)))
     window = sample_window(viewport, hn, wn)
-    first, last = np.empty(nt, np.int32), np.empty(nt, np.int32)
     runs = _runs(nt, threads)
-    counts = np.zeros((threads, threads), np.int64)          # (run, thread)
+    # run p's triangles for thread g: lists[p, g, :counts[p, g]] (a run reaches a thread's list at
+    # most once per triangle; untouched capacity is never paged in)
+    lists = np.empty((threads, threads, max(1, max(k1 - k0 for k0, k1 in runs))), np.int64)
+    counts = np.zeros((threads, threads), np.int64)
     list(pool.map(lambda p: bin_triangles(geometry.tris, geometry.tri_obj, materials.obj_int, tri_list, screen,
-                                          window, threads, runs[p][0], runs[p][1], first, last, counts[p]),
-                  range(threads)))
-    totals = counts.sum(axis=0)
-    base = np.concatenate([[0], np.cumsum(totals)[:-1]])     # where each thread's list starts
-    starts = base + np.cumsum(counts, axis=0) - counts       # where each run writes into it
-    out = np.empty(int(totals.sum()), np.int64)
-    list(pool.map(lambda p: scatter_bins(tri_list, first, last, threads, runs[p][0], runs[p][1], starts[p], out),
+                                          window, threads, runs[p][0], runs[p][1], lists[p], counts[p]),
                   range(threads)))
     no_frags = Fragments(np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0), np.zeros(0))
-    drawn = pool.map(lambda g: rasterize_rows(geometry, materials, out[base[g]:base[g] + totals[g]],
-                                              RasterPass(viewport, window, (threads, g), False, buf, no_frags),
-                                              marks, screen, new_polygon(), np.empty(4))[0], range(threads))
-    return int(sum(drawn)), 0
+
+    def draw(g):        # thread g: run 0's triangles, then run 1's, ...: the pass's order
+        rpass = RasterPass(viewport, window, (threads, g), False, buf, no_frags)
+        poly, rgba = new_polygon(), np.empty(4)
+        return sum(rasterize_rows(geometry, materials, lists[p, g, :counts[p, g]], rpass, marks, screen, poly,
+                                  rgba)[0] for p in range(threads))
+
+    return int(sum(pool.map(draw, range(threads)))), 0

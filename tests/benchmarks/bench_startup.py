@@ -1,6 +1,7 @@
 """Process start-up benchmark (not collected by pytest): ``python tests/benchmarks/bench_startup.py``.
 
-Same run, same machine, ratios only (issue 14 §1-2):
+Same run, same machine, ratios only (issue 14 §1-2); every run is timed in wall time and in
+process CPU time (user + system of the subprocess, which a loaded machine inflates far less):
   * warm: the process wall of ``python -m impl render`` on a small fixture (numba cache filled by
     an untimed first run) against the wall of ``python -c "import numba"``, alternated, median
     of ``--repeat`` runs each -- target <= 2x;
@@ -15,6 +16,7 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import resource
 import shutil
 import statistics
 import subprocess
@@ -28,11 +30,16 @@ WARM_FIXTURE = "tests/scenes/ch15_sphere_lit.toml"
 COLD_FIXTURE = "tests/scenes/ch15_teapot_phong.toml"
 
 
-def _wall(args, env, cwd) -> float:
+def _wall(args, env, cwd) -> tuple[float, float]:
+    """(wall, CPU) seconds of one subprocess run; CPU = its user + system time, which a loaded
+    machine inflates far less than the wall time."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     subprocess.run(args, env=env, cwd=cwd, check=True, stdout=subprocess.DEVNULL,
                    stderr=subprocess.DEVNULL)
-    return time.perf_counter() - start
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 class Tree:
@@ -46,11 +53,11 @@ class Tree:
     def env(self, cache_dir: Path) -> dict:
         return dict(os.environ, PYTHONPATH=str(self.path), NUMBA_CACHE_DIR=str(cache_dir))
 
-    def render(self, fixture: str, cache_dir: Path) -> float:
+    def render(self, fixture: str, cache_dir: Path) -> tuple[float, float]:
         return _wall([sys.executable, "-m", "impl", "render", fixture, "-o", str(self.out)],
                      self.env(cache_dir), self.path)
 
-    def import_numba(self) -> float:
+    def import_numba(self) -> tuple[float, float]:
         return _wall([sys.executable, "-c", "import numba"], self.env(self.cache), self.path)
 
 
@@ -71,10 +78,17 @@ def measure(trees, repeat: int, cold_runs: int, work: Path) -> dict:
             cold[tree.name].append(tree.render(COLD_FIXTURE, empty))
             shutil.rmtree(empty, ignore_errors=True)
     med = statistics.median
-    return {t.name: {"numba": med(numba[t.name]), "warm": med(warm[t.name]),
-                     "warm_ratio": med(w / n for w, n in zip(warm[t.name], numba[t.name])),
-                     "cold": med(cold[t.name]) if cold_runs else float("nan"),
-                     "cold_runs": cold[t.name]} for t in trees}
+
+    def figures(runs, anchors=None):
+        wall, cpu = [r[0] for r in runs], [r[1] for r in runs]
+        out = {"wall": med(wall) if runs else float("nan"), "cpu": med(cpu) if runs else float("nan")}
+        if anchors is not None:
+            out["wall_ratio"] = med(w / a[0] for w, a in zip(wall, anchors))
+            out["cpu_ratio"] = med(c / a[1] for c, a in zip(cpu, anchors))
+        return out
+
+    return {t.name: {"numba": figures(numba[t.name]), "warm": figures(warm[t.name], numba[t.name]),
+                     "cold": figures(cold[t.name])} for t in trees}
 
 
 def _report(results, old_commit, repeat, cold_runs, load) -> str:
@@ -84,14 +98,20 @@ def _report(results, old_commit, repeat, cold_runs, load) -> str:
              f"`python -c \"import numba\"`) and {cold_runs} cold runs per tree.", "",
              f"Warm: `python -m impl render {WARM_FIXTURE}` on a filled cache. Cold: `python -m impl "
              f"render {COLD_FIXTURE}` with an empty `NUMBA_CACHE_DIR` (fresh process).", "",
-             "| tree | `import numba` (s) | warm render wall (s) | warm / import numba | cold first render wall (s) |",
-             "|---|---:|---:|---:|---:|"]
+             "Wall and CPU (user + system of the process) seconds, medians; the ratios are medians of the "
+             "per-run ratios to the `import numba` run next to it.", "",
+             "| tree | `import numba` wall / CPU | warm render wall / CPU | warm / import numba, wall | "
+             "warm / import numba, CPU | cold first render wall / CPU |", "|---|---:|---:|---:|---:|---:|"]
     for name, r in results.items():
-        lines.append(f"| {name} | {r['numba']:.2f} | {r['warm']:.2f} | {r['warm_ratio']:.2f} | {r['cold']:.1f} |")
+        n, w, c = r["numba"], r["warm"], r["cold"]
+        lines.append(f"| {name} | {n['wall']:.2f} / {n['cpu']:.2f} | {w['wall']:.2f} / {w['cpu']:.2f} | "
+                     f"{w['wall_ratio']:.2f} | {w['cpu_ratio']:.2f} | {c['wall']:.1f} / {c['cpu']:.1f} |")
     if "old" in results:
         new, old = results["this"], results["old"]
         lines += ["", f"Against `{old_commit}` (measured interleaved in the same run): warm wall "
-                  f"{new['warm'] / old['warm']:.2f}x, cold first render {new['cold'] / old['cold']:.2f}x."]
+                  f"{new['warm']['wall'] / old['warm']['wall']:.2f}x (CPU {new['warm']['cpu'] / old['warm']['cpu']:.2f}x), "
+                  f"cold first render wall {new['cold']['wall'] / old['cold']['wall']:.2f}x "
+                  f"(CPU {new['cold']['cpu'] / old['cold']['cpu']:.2f}x)."]
     return "\n".join(lines) + "\n"
 
 

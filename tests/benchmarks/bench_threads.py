@@ -11,8 +11,9 @@ and ``threads=N`` alternately and reports two speed-ups, 1 thread / N threads:
 * **CPU critical path**: the same frames with the N-thread code path run on a recording pool
   that executes each ``pool.map`` task one after another in the calling thread and times it in
   thread CPU time. The critical path is the frame's CPU time minus, for every parallel step,
-  all but its longest task: the wall time the N-thread frame would take on N otherwise idle
-  cores, leaving out thread hand-off and memory-bandwidth contention. CPU time hardly moves
+  what N workers save on its tasks (each task handed in order to the first free worker): the
+  wall time the N-thread frame would take on N otherwise idle cores, leaving out thread
+  hand-off and memory-bandwidth contention. CPU time hardly moves
   with the machine's load, so this figure is comparable between runs; "work" is the N-thread
   frame's total CPU over the one-thread frame's (what splitting the work adds).
 
@@ -47,10 +48,12 @@ FIXTURES_256 = ["ch15_sphere_lit", "ch15_teapot_phong", "ch16_grid_city"]
 
 class RecordingPool:
     """An executor whose ``map`` runs the tasks in order in the calling thread, recording the
-    thread CPU time of each; ``saved`` sums, per map, all but the longest task."""
+    thread CPU time of each; ``saved`` sums, per map, the tasks' total time minus the time
+    ``threads`` workers would take for them (each task handed in order to the first free
+    worker, as ThreadPoolExecutor does)."""
 
-    def __init__(self):
-        self.saved = 0.0
+    def __init__(self, threads):
+        self.threads, self.saved = threads, 0.0
 
     def map(self, fn, items):
         times, out = [], []
@@ -58,8 +61,10 @@ class RecordingPool:
             start = time.thread_time()
             out.append(fn(item))
             times.append(time.thread_time() - start)
-        if times:
-            self.saved += sum(times) - max(times)
+        workers = [0.0] * self.threads
+        for t in times:
+            workers[workers.index(min(workers))] += t
+        self.saved += sum(times) - max(workers)
         return out
 
 
@@ -89,7 +94,7 @@ def wall(fn, threads, frames):
 
 def critical_path(fn, threads, frames):
     """(median CPU time of the N-thread frames, median critical path), on a RecordingPool."""
-    pool = RecordingPool()
+    pool = RecordingPool(threads)
     real = pipeline.executor, frame_mod.executor
     pipeline.executor = frame_mod.executor = lambda n: pool
     try:
