@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections import OrderedDict
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -60,13 +61,13 @@ class Frame:
         self.tri_used = np.zeros(len(self.tris), np.uint8)
         self.vert_used = np.zeros(len(self.positions), np.uint8)
 
-    @property
+    @cached_property
     def geometry(self) -> Geometry:
         """The triangle arrays as the kernels take them (read-only, see
         :func:`impl._kernel_cache.kernel_input`)."""
         return read_only(Geometry(self.clip, self.positions, self.normals, self.uvs, self.tris, self.tri_obj))
 
-    @property
+    @cached_property
     def materials(self) -> Materials:
         """The material tables, textures and patterns as the kernels take them (read-only)."""
         return read_only(Materials(self.obj_int, self.obj_f, self.texels, self.tex_info, self.patterns,
