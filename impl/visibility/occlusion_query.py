@@ -25,7 +25,8 @@ import numpy as np
 from impl.render.camera import world_to_clip
 from impl.render.frame import pack_frame_geometry
 from impl.render.layout import (CULL_BACK, O_CULL, O_OPACITY, O_TEX, OBJ_FLOAT_COLUMNS, OBJ_INT_COLUMNS,
-                                DrawnMarks, Fragments, Geometry, Materials, SampleBuffers, Viewport)
+                                DrawnMarks, Fragments, Geometry, Materials, SampleBuffers, Viewport,
+                                read_only)
 from impl.render.pattern import BARYCENTRIC_COLOURS
 from impl.render.raster import rasterize
 from impl.render.texture import pack_textures
@@ -54,7 +55,7 @@ def _box_materials() -> Materials:
     obj_f = np.zeros((1, OBJ_FLOAT_COLUMNS))
     obj_f[0, O_OPACITY] = 1.0
     texels, tex_info = pack_textures([])
-    return Materials(obj_int, obj_f, texels, tex_info, np.zeros((1, 4, 3)), BARYCENTRIC_COLOURS)
+    return read_only(Materials(obj_int, obj_f, texels, tex_info, np.zeros((1, 4, 3)), BARYCENTRIC_COLOURS))
 
 
 class DepthQuery:
@@ -98,8 +99,8 @@ class DepthQuery:
         depth (16.1.2: rasterise the bounding volume, write nothing, count what passes)."""
         corners = box_corners(lo, hi)
         clip = np.ascontiguousarray(np.hstack([corners, np.ones((8, 1))]) @ self.view_clip)
-        geometry = Geometry(clip, corners, np.zeros((8, 3)), np.zeros((8, 2)), BOX_TRIANGLES,
-                            np.zeros(len(BOX_TRIANGLES), np.int32))
+        geometry = read_only(Geometry(clip, corners, np.zeros((8, 3)), np.zeros((8, 2)), BOX_TRIANGLES,
+                                      np.zeros(len(BOX_TRIANGLES), np.int32)))   # the kernels' one form
         marks = DrawnMarks(np.zeros(len(BOX_TRIANGLES), np.uint8), np.zeros(8, np.uint8))
         passed = 0
         for viewport, buf in zip(self.viewports, self.buffers):
