@@ -98,7 +98,7 @@ class Chromium:
                 if "error" in reply:
                     raise BrowserError(f"{method}: {reply['error']}")
                 return reply.get("result", {})
-            if "method" in reply:
+            if reply.get("method", "").startswith("Page."):   # the events wait_event may ask for
                 self.events.append(reply)
 
     def send(self, method: str, **params) -> dict:
@@ -107,11 +107,15 @@ class Chromium:
 
     def wait_event(self, method: str, timeout: float | None = None) -> dict:
         deadline = time.monotonic() + (timeout or self.timeout)
-        while True:
-            for k, ev in enumerate(self.events):
-                if ev["method"] == method and ev.get("sessionId") == self.session:
-                    return self.events.pop(k)
-            self.events.append(self._read_message(deadline))
+        for k, ev in enumerate(self.events):
+            if ev["method"] == method and ev.get("sessionId") == self.session:
+                return self.events.pop(k)
+        while True:        # each new message is looked at once (a page may send thousands)
+            ev = self._read_message(deadline)
+            if ev.get("method") == method and ev.get("sessionId") == self.session:
+                return ev
+            if ev.get("method", "").startswith("Page."):
+                self.events.append(ev)
 
     # ------------------------------------------------------------------ page
     def viewport(self, width: int, height: int) -> None:

@@ -3,7 +3,9 @@
 ``reports/index.html``     one row per scene, failures first (:mod:`.index_rows`): status,
                            worst gate as value / threshold (ratio), since when, one lazy
                            thumbnail; a click opens its passes (gates, metrics, culling,
-                           thumbnails); filters (plain CSS) and sortable columns
+                           thumbnails); filters (plain CSS) and sortable columns; pages of
+                           ``index_rows.PAGE_SIZE`` scenes (``index-2.html``, ...)
+``reports/all-scenes.html`` every scene by name, with its status and a link to its page
 ``reports/scenes/N.html``  per scene: impl | golden | flicker | signed diff | SSIM | FLIP | pass maps,
                            gates and every metric, rendering / culling statistics, golden
                            provenance, the fixture text
@@ -30,7 +32,7 @@ from .json_values import json_restore, json_safe  # noqa: F401  (report.json_saf
 from .compare import Comparison
 from .records import STATUSES, GoldenRecord, SceneFacts, SuiteOutcome, worst_headroom
 
-GENERATED = ("index.html", "chapters.html", "results.json", "scenes", "img", ".parts",
+GENERATED = ("index.html", "all-scenes.html", "chapters.html", "results.json", "scenes", "img", ".parts",
              "browser-check.png", "interrupted")
 INDEX_PAGES = "index-[0-9]*.html"  # the index's pages after the first (index_rows.page_name)
 PARTIAL = "interrupted"          # where an interrupted session's partial report goes
@@ -255,6 +257,8 @@ def write_report(out_dir: Path, records: list[GoldenRecord], tests: list[SuiteOu
         write_text(out_dir / page["name"], index_tpl.render(
             common, records=records, page=page, summary=index_rows.summary(rows), counts=counts,
             statuses=STATUSES, session=session, screenshot=screenshot, culling=culling))
+    write_text(out_dir / "all-scenes.html", env.get_template("all_scenes.html").render(
+        common, rows=sorted(rows, key=lambda row: row["scene"])))
 
     groups = group_tests(tests)
     totals = {"total": len(tests), "passed": sum(g["passed"] for g in groups),

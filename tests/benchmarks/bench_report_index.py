@@ -8,6 +8,7 @@ and measures, in the same run and the same headless Chromium (tests/chromium.py,
     pictures on the first page;
   * the load time of ``index.html``: from ``Page.navigate`` to the load event (browser already
     running, cache off), and the page's own navigation timing (DOMContentLoaded, load event);
+  * the size and load time of ``all-scenes.html`` (every scene by name, one page);
   * the wall of a whole ``chromium --headless --dump-dom index.html`` process (browser start
     included, as the issue measured it).
 Every figure is also given as a ratio against the 30-scene anchor of the same run; median of
@@ -61,11 +62,15 @@ def measure(out: Path, repeat: int, browser: chromium.Chromium, profile: Path) -
     loaded = browser.js("Array.from(document.images).filter(i => i.complete && i.naturalWidth > 0).length")
     widths = browser.js("[document.documentElement.scrollWidth, document.documentElement.clientWidth]")
     browser.load("about:blank")
+    every = out / "all-scenes.html"      # absent in an older report writer's output
+    az = statistics.median([browser.load(every.as_uri()) for _ in range(repeat)]) if every.exists() else None
+    browser.load("about:blank")
     walls = [dump_dom_wall(index, profile) for _ in range(repeat)]
     return {"index_bytes": index.stat().st_size, "all_bytes": sum(p.stat().st_size for p in pages),
             "pages": len(pages), "pictures": pictures, "loaded": loaded, "scroll_width": widths[0],
             "load": statistics.median(loads), "dcl": statistics.median(dcl),
-            "load_event": statistics.median(load_event), "process": statistics.median(walls)}
+            "load_event": statistics.median(load_event), "process": statistics.median(walls),
+            "az_bytes": every.stat().st_size if every.exists() else None, "az_load": az}
 
 
 def main(argv=None) -> int:
@@ -106,16 +111,18 @@ def main(argv=None) -> int:
         "",
         "| scenes | index pages | first page KB (x anchor) | all pages KB | pictures on the first page (loaded at once) "
         "| load, browser running s (x anchor) | DOMContentLoaded s | load event s | whole `chromium --dump-dom` s (x anchor) "
-        "| scrollWidth px at 1366 | writing the report s |",
-        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| scrollWidth px at 1366 | all-scenes.html KB, load s | writing the report s |",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for n in sizes:
         r = results[n]
+        az = f"{r['az_bytes'] / 1e3:.0f}, {r['az_load']:.2f}" if r["az_load"] is not None else "-"
         lines.append(
             f"| {n} | {r['pages']} | {r['index_bytes'] / 1e3:.0f} ({r['index_bytes'] / anchor['index_bytes']:.2f}) "
             f"| {r['all_bytes'] / 1e3:.0f} | {r['pictures']} ({r['loaded']}) "
             f"| {r['load']:.2f} ({r['load'] / anchor['load']:.2f}) | {r['dcl']:.2f} | {r['load_event']:.2f} "
-            f"| {r['process']:.2f} ({r['process'] / anchor['process']:.2f}) | {r['scroll_width']} | {build[n]:.1f} |")
+            f"| {r['process']:.2f} ({r['process'] / anchor['process']:.2f}) | {r['scroll_width']} "
+            f"| {az} | {build[n]:.1f} |")
     lines += ["", "Writing the report includes the synthetic images (hard links), one page per scene and "
               "results.json, each written atomically (fsync'ed), so it is dominated by the file system.", ""]
     text = "\n".join(lines)

@@ -90,6 +90,10 @@ def test_a_long_report_is_paged_and_a_shorter_rerun_removes_the_extra_pages(tmp_
     groups = re.findall(r'<details class="scene" [^>]*data-group="(\d)"', first)
     assert groups == sorted(groups) and set(groups) == {"0", "1", "2"}
 
+    every = (out / "all-scenes.html").read_text()                 # the A-Z page: all, by name, linked
+    assert re.findall(r'<li><a href="scenes/(scene_\d+)\.html">\1</a>', every) == [f"scene_{k:05d}" for k in range(n)]
+    assert '<a href="all-scenes.html">' in first
+
     stage = tmp_path / "stage"
     synthetic_report.build(stage, 12)
     report.publish(stage, out)

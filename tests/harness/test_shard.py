@@ -92,7 +92,7 @@ def test_two_shards_merged_equal_one_run(project):
     merged, one = pytester.path / "merged", pytester.path / "single"
     assert comparable(merged) == comparable(one)
     assert {r["status"] for r in comparable(merged)["comparisons"]} == {"pass", "fail", "missing"}
-    for name in ("chapters.html", "index.html", *(f"scenes/{s}.html" for s in ("a", "dim", "nogolden"))):
+    for name in ("chapters.html", "index.html", "all-scenes.html", *(f"scenes/{s}.html" for s in ("a", "dim", "nogolden"))):
         assert page(merged, name) == page(one, name), name
     assert sorted(p.name for p in (merged / "img").iterdir()) == sorted(p.name for p in (one / "img").iterdir())
     for img in (one / "img").rglob("*.png"):
