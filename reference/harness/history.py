@@ -2,10 +2,12 @@
 metrics of the last :data:`MAX_RUNS` sessions (with the git commit, where the project is a git
 checkout, and the time), rewritten atomically (temp file + rename) after every complete run.
 
-Against the previous run each comparison gets ``since_last``: ``change`` is "newly failing",
-"newly passing", "still failing" (with ``failing_since``, the first run of the streak), "new"
-(no earlier verdict) or "" (passing before and now), and ``moves`` lists the gates whose
-headroom moved by more than :data:`HEADROOM_MOVE`. ``trend`` holds the last runs' headroom per
+Against the last earlier run that compared it (a run of a subset, ``-k teapot`` or one shard,
+says nothing about the scenes it left out) each comparison gets ``since_last``: ``change`` is
+"newly failing", "newly passing", "still failing" (with ``failing_since``, the first run of
+the streak), "new" (no earlier run compared it) or "" (passing before and now), and ``moves``
+lists the gates whose headroom moved by more than :data:`HEADROOM_MOVE`. A run that compared
+nothing (``pytest tests/harness``) is not added. ``trend`` holds the last runs' headroom per
 gate for the scene page's plot. A missing history starts one; a corrupt one is
 set aside (``history.json.corrupt``) and the report says so.
 """
@@ -87,15 +89,15 @@ def verdict(record: GoldenRecord) -> dict:
 
 def annotate(records: list[GoldenRecord], runs: list[dict]) -> None:
     """Set ``since_last`` and ``trend`` on every record from the earlier ``runs``."""
-    previous = runs[-1]["verdicts"] if runs else None
     recent = runs[-(TREND_RUNS - 1):]
     for r in records:
         key = _key(r)
+        compared = [run for run in runs if key in run["verdicts"]]   # runs of other subsets skipped
+        before = compared[-1]["verdicts"][key] if compared else None
         now_pass = r.status == "pass"
         info = {"change": "", "moves": [], "failing_since": None,
-                "previous": None if previous is None else (previous.get(key) or {}).get("status")}
-        if previous is not None:
-            before = previous.get(key)
+                "previous": None if before is None else before.get("status")}
+        if runs:
             if before is None:
                 info["change"] = "new"
             elif before.get("status") == "pass" and not now_pass:
@@ -105,9 +107,9 @@ def annotate(records: list[GoldenRecord], runs: list[dict]) -> None:
             elif not now_pass:
                 info["change"] = "still failing"
                 since = None
-                for run in reversed(runs):
-                    v = run["verdicts"].get(key)
-                    if v is None or v.get("status") == "pass":
+                for run in reversed(compared):
+                    v = run["verdicts"][key]
+                    if v.get("status") == "pass":
                         break
                     since = run.get("time")
                 info["failing_since"] = since
@@ -148,13 +150,17 @@ def changed(record: GoldenRecord) -> bool:
 
 
 def append(report_dir: Path, runs: list[dict], records: list[GoldenRecord], commit: str | None) -> Path:
-    """Add this run to the history (bounded to :data:`MAX_RUNS`), atomically."""
+    """Add this run to the history (bounded to :data:`MAX_RUNS`), atomically; a run that
+    compared nothing leaves the file as it was (it would only push real runs out)."""
+    path = report_dir / FILE
+    if not records:
+        return path
     run = {"time": time.strftime("%Y-%m-%d %H:%M:%S"), "commit": commit,
            "verdicts": {_key(r): verdict(r) for r in records}}
     data = {"format": 1, "runs": (runs + [run])[-MAX_RUNS:]}
     from impl.atomic import write_text
 
-    return write_text(report_dir / FILE, json.dumps(json_safe(data)))
+    return write_text(path, json.dumps(json_safe(data)))
 
 
 def trend_svg(trend: dict, width: int = 240, height: int = 60) -> str:

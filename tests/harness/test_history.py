@@ -119,3 +119,28 @@ def test_trend_svg_clips_to_the_plot_and_marks_the_threshold():
     ys = [float(p.split(",")[1]) for p in points]
     assert ys == [4.0, 56.0, 56.0]                            # 1 at the top, below -1 clipped
     assert history.trend_svg({"runs": 1, "gates": {}}) == ""
+
+
+def _record(scene, status):
+    return GoldenRecord(scene=scene, pass_name="book", status=status,
+                        gates=[{"metric": "ssim", "threshold": 0.999, "value": 0.9, "headroom": -1.0}])
+
+
+def test_a_run_of_a_subset_or_of_nothing_does_not_make_the_other_scenes_new(tmp_path):
+    """Each comparison is judged against the last run that compared it: a `-k a` run in between
+    leaves b "still failing since" its first failure, not "new"; a run that compared nothing
+    (`pytest tests/harness`) is not added to the file at all."""
+    runs = []
+    for records in ([_record("a", "pass"), _record("b", "fail")],      # the full run
+                    [_record("a", "pass")],                             # a run of -k a
+                    []):                                                # a run that compared nothing
+        history.append(tmp_path, runs, records, None)
+        runs, _ = history.load(tmp_path)
+    assert [sorted(r["verdicts"]) for r in runs] == [["a/book", "b/book"], ["a/book"]]
+    now = [_record("a", "pass"), _record("b", "fail"), _record("c", "pass")]
+    history.annotate(now, runs)
+    a, b, c = (r.since_last for r in now)
+    assert a["change"] == "" and a["previous"] == "pass"
+    assert b["change"] == "still failing" and b["previous"] == "fail"
+    assert b["failing_since"] == runs[0]["time"]
+    assert c["change"] == "new" and c["previous"] is None
