@@ -170,9 +170,11 @@ DEFAULT_GATES: dict[str, tuple[Gate, ...]] = {
     ),
     "pbr": (
         Gate("z_pass_fraction", "min", 0.99, 1.0, "fraction of pixels",
-             "pixels accepted by the Sidak-corrected z-test (Mitsuba requires 99.75 %; impl "
-             "samples pixel centres while Mitsuba integrates the pixel, so silhouette and texel-"
-             "edge pixels are rejected legitimately); measured worst 0.996; 2 % albedo: 0.83"),
+             "pixels accepted by the Sidak-corrected z-test (Mitsuba requires 99.75 %; both "
+             "sample the same NxN grid, but Mitsuba decides visibility by the facets where impl "
+             "shades by interpolated normals, so the terminator and silhouette bands that "
+             "impl.scene.pbr_smooth bounds to 0.5 % are rejected legitimately); measured worst "
+             "0.9966; 2 % albedo: 0.83"),
         Gate("bias_relative_significant", "max", 5e-3, 0.0, "relative",
              "|mean(impl - golden)| / mean(golden) over the image (systematic error that noise "
              "could hide per pixel), counted only where it is significant against the golden's "
