@@ -2,9 +2,9 @@
 meshes, golden images and meta.json, report pages, images and results.json).
 
 The new content goes to a temporary file in the destination's own folder
-(``.NAME.tmp-PID-RANDOM.SUFFIX``), is flushed and fsync'ed, and only then renamed over the
-destination (``os.replace``: atomic on POSIX), so a reader sees the previous file or the new
-one, never a partial one. On any failure (a full file system, a missing or read-only folder, an
+(``.NAME.tmp-PID-RANDOM.SUFFIX``), is flushed and fsync'ed (inside :func:`synced_once`, left
+to one ``os.sync()`` at its end), and only then renamed over the destination (``os.replace``:
+atomic on POSIX), so a reader sees the previous file or the new one, never a partial one. On any failure (a full file system, a missing or read-only folder, an
 interrupted run) the temporary file is removed, the previous file is left as it was, and
 :class:`WriteError` (an ``OSError``) names the destination, the reason and the fix.
 
@@ -23,6 +23,7 @@ import os
 import secrets
 import stat
 from contextlib import contextmanager
+from contextvars import ContextVar
 from pathlib import Path
 from typing import Iterator
 
@@ -54,7 +55,32 @@ def _reason(err: OSError) -> str:
     return f"{text} (errno {err.errno})" if err.errno else text
 
 
+#: True inside :func:`synced_once`: fsyncs are left to its one ``os.sync()``.
+_DEFERRED: ContextVar[bool] = ContextVar("fsyncs_deferred", default=False)
+
+
+@contextmanager
+def synced_once() -> Iterator[None]:
+    """``with synced_once():`` (or as a decorator) files written inside are still written to a
+    temporary file and renamed into place, but not fsync'ed one by one: on leaving the block
+    one ``os.sync()`` flushes them all (where the OS has no ``sync``, nothing is deferred). For
+    a folder of many small files that is only published as a whole afterwards, such as a
+    report's staging folder: a file-by-file fsync costs about 0.6 ms (10,000 scene pages:
+    seconds) and buys nothing there, since no reader sees the folder before it is complete."""
+    if _DEFERRED.get() or not hasattr(os, "sync"):  # nested (the outer block syncs), or Windows
+        yield
+        return
+    token = _DEFERRED.set(True)
+    try:
+        yield
+    finally:
+        _DEFERRED.reset(token)
+        os.sync()
+
+
 def _fsync(path: Path, directory: bool = False) -> None:
+    if _DEFERRED.get():
+        return
     fd = os.open(path, os.O_RDONLY | (os.O_DIRECTORY if directory else 0))
     try:
         os.fsync(fd)

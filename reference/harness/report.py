@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from impl.atomic import write_text
+from impl.atomic import synced_once, write_text
 
 from . import history, images, index_rows
 from .json_values import json_restore, json_safe  # noqa: F401  (report.json_safe / json_restore)
@@ -215,6 +215,7 @@ def group_tests(tests: list[SuiteOutcome]) -> list[dict]:
     return out
 
 
+@synced_once()              # many small pages in a staging folder: one sync, not one per page
 def write_report(out_dir: Path, records: list[GoldenRecord], tests: list[SuiteOutcome], session: dict,
                  scenes: dict[str, SceneFacts]) -> Path:
     """Write index.html, one page per scene, chapters.html and results.json; returns the

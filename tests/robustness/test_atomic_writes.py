@@ -211,3 +211,37 @@ def test_an_rgba_png_stores_its_colours_as_given(tmp_path):
     rgba = np.random.default_rng(1).integers(0, 256, (6, 7, 4), dtype=np.uint8)
     atomic.write_image(tmp_path / "t.png", rgba)
     assert np.array_equal(np.round(read_texture(tmp_path / "t.png") * 255).astype(np.uint8), rgba)
+
+
+def test_synced_once_defers_every_fsync_to_one_sync_and_still_renames_atomically(tmp_path, monkeypatch):
+    """A report's many pages: inside ``synced_once`` no file or folder is fsync'ed one by one,
+    one ``os.sync()`` runs at the end (also after an error), nested blocks sync once, and every
+    file is still renamed into place complete (no temp names left); outside it fsync is back."""
+    calls = {"fsync": 0, "sync": 0}
+    real_fsync = os.fsync
+    monkeypatch.setattr(os, "fsync", lambda fd: (calls.__setitem__("fsync", calls["fsync"] + 1), real_fsync(fd)))
+    monkeypatch.setattr(os, "sync", lambda: calls.__setitem__("sync", calls["sync"] + 1))
+    with atomic.synced_once():
+        with atomic.synced_once():
+            for k in range(20):
+                atomic.write_text(tmp_path / f"page{k}.html", f"<p>{k}</p>")
+        assert calls == {"fsync": 0, "sync": 0}
+    assert calls == {"fsync": 0, "sync": 1}
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(f"page{k}.html" for k in range(20))
+    assert (tmp_path / "page7.html").read_text() == "<p>7</p>"
+    with pytest.raises(RuntimeError), atomic.synced_once():
+        raise RuntimeError("a template bug")
+    assert calls["sync"] == 2
+    atomic.write_text(tmp_path / "after.html", "x")
+    assert calls["fsync"] == 2                              # the file and its folder, as before
+
+
+def test_a_report_is_written_with_one_sync(tmp_path, monkeypatch):
+    from reference.harness import report
+
+    calls = {"fsync": 0, "sync": 0}
+    monkeypatch.setattr(os, "fsync", lambda fd: calls.__setitem__("fsync", calls["fsync"] + 1))
+    monkeypatch.setattr(os, "sync", lambda: calls.__setitem__("sync", calls["sync"] + 1))
+    report.write_report(tmp_path / "reports", [], [], SESSION, {})
+    assert (tmp_path / "reports" / "index.html").is_file() and (tmp_path / "reports" / "results.json").is_file()
+    assert calls == {"fsync": 0, "sync": 1}
