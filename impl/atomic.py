@@ -4,9 +4,10 @@ meshes, golden images and meta.json, report pages, images and results.json).
 The new content goes to a temporary file in the destination's own folder
 (``.NAME.tmp-PID-RANDOM.SUFFIX``), is flushed and fsync'ed (inside :func:`synced_once`, left
 to one ``os.sync()`` at its end), and only then renamed over the destination (``os.replace``:
-atomic on POSIX), so a reader sees the previous file or the new one, never a partial one. On any failure (a full file system, a missing or read-only folder, an
-interrupted run) the temporary file is removed, the previous file is left as it was, and
-:class:`WriteError` (an ``OSError``) names the destination, the reason and the fix.
+atomic on POSIX), so a reader sees the previous file or the new one, never a partial one. On
+any failure (a full file system, a missing or read-only folder, an interrupted run) the
+temporary file is removed, the previous file is left as it was, and :class:`WriteError` (an
+``OSError``) names the destination, the reason and the fix.
 
 OpenImageIO cannot be trusted to report a failed write: on a full file system a small PNG
 "succeeds" (every call returns true, no error message) as a 0-byte file. :func:`write_image`
