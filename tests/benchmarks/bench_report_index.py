@@ -15,8 +15,8 @@ Every figure is also given as a ratio against the 30-scene anchor of the same ru
 ``--repeat`` loads. Writes tests/benchmarks/results/report_index.md (or ``--out``).
 
 To measure another version of the report writer with the same synthetic reports, put its
-checkout first on PYTHONPATH, e.g. ``PYTHONPATH=/path/to/old python tests/benchmarks/
-bench_report_index.py --out /tmp/old.md``.
+checkout first on PYTHONPATH and give ``--out`` a file of your choice, e.g.
+``PYTHONPATH=/path/to/old python tests/benchmarks/bench_report_index.py --out OLD_RESULTS``.
 """
 from __future__ import annotations
 
