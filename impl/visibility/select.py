@@ -291,7 +291,9 @@ def _built(scene, method: str, given: dict, params: dict) -> tuple[dict, bool]:
         _BUILT.move_to_end(key)
         return hit[1], True
     box_min, box_max = object_boxes(scene.objects)
-    built = {"box_min": box_min, "box_max": box_max, **METHODS[method].build(scene, params, box_min, box_max)}
+    built = {"box_min": box_min, "box_max": box_max,
+             "triangles": np.array([len(o.indices) for o in scene.objects], np.int64),
+             **METHODS[method].build(scene, params, box_min, box_max)}
     _BUILT[key] = (scene.objects, built)
     while len(_BUILT) > _BUILT_SIZE:
         _BUILT.popitem(last=False)
@@ -318,7 +320,7 @@ def select_objects(scene, **overrides) -> Selection:
     chosen = np.asarray(np.sort(METHODS[method].query(frame)), int)
     end = time.perf_counter()
     frame.stats.update(objects_selected=int(len(chosen)),
-                       triangles_selected=int(sum(len(scene.objects[k].indices) for k in chosen)),
-                       triangles_total=int(sum(len(o.indices) for o in scene.objects)),
+                       triangles_selected=int(built["triangles"][chosen].sum()),
+                       triangles_total=int(built["triangles"].sum()),
                        build_s=built_at - start, query_s=end - built_at, time_s=end - start)
     return Selection(chosen, frame.stats)
