@@ -5,10 +5,18 @@ missing optional dependency (OpenImageIO for images, pyvista for mesh files: the
 exit with status 2 and one line on stderr naming the problem and the fix. The image is written
 atomically (:mod:`impl.atomic`): a failed write (e.g. a full disk) exits 2 and leaves no partial
 file and any previous file at that path intact; Ctrl-C exits 130 with one line.
+
+Run as a process (``python -m impl``), the command freezes the garbage collector's view of the
+heap once its modules are imported (:func:`gc.freeze`): those objects live until the process
+exits, so the cyclic collector need not scan them again, neither while numba builds its typing
+registries on the first kernel call nor at exit (about 0.2 s of a 1 s warm run; issue 14
+section 2). Objects made later (the scene, the frame, OpenImageIO's) are collected as usual.
+Called in-process (``main(argv)``), it leaves the caller's collector alone.
 """
 from __future__ import annotations
 
 import argparse
+import gc
 import sys
 import time
 from pathlib import Path
@@ -42,22 +50,31 @@ def _fail(message: str) -> int:
     return 2
 
 
-def main(argv=None) -> int:
+def main(argv=None, *, own_process: bool = False) -> int:
+    """The command; ``own_process``: this process runs only the command (``python -m impl``),
+    so the imported modules may be frozen out of the garbage collector (see the module doc)."""
     args = _parser().parse_args(argv)
+    freeze = gc.freeze if own_process else _keep_collector
     try:
-        return _render(args)
+        return _render(args, freeze)
     except KeyboardInterrupt:
         print(f"interrupted; {args.output} was not written (any previous file there is unchanged)",
               file=sys.stderr)
         return 130
 
 
-def _render(args) -> int:
+def _keep_collector() -> None:
+    """In-process callers keep their garbage collector as it is."""
+
+
+def _render(args, freeze) -> int:
     from impl.optional import MissingDependency
     from impl.render import write_image
     from impl.visibility.driver import render_scene
     from impl.scene import load_scene
     from impl.scene.limits import MAX_SSAA
+
+    freeze()
 
     if args.output.suffix.lower() not in (".png", ".exr"):
         return _fail(f"output {str(args.output)!r}: expected a file ending in .png or .exr; "
@@ -89,4 +106,4 @@ def _render(args) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(own_process=True))

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import os
 from pathlib import Path
 
 import numpy as np
@@ -31,12 +32,20 @@ def _numba_class(name: str):
 
 @functools.lru_cache(maxsize=None)
 def source_fingerprint(package_dir: Path = PACKAGE_DIR) -> str:
-    """SHA-256 over the relative path and bytes of every ``.py`` file under ``package_dir``."""
+    """SHA-256 over the relative path and bytes of every ``.py`` file under ``package_dir``
+    (``__pycache__`` folders, which hold the cache itself, are not walked)."""
+    files = []
+    for folder, subfolders, names in os.walk(package_dir):
+        subfolders[:] = [d for d in subfolders if d != "__pycache__"]
+        rel = os.path.relpath(folder, package_dir).replace(os.sep, "/")
+        files += [(name if rel == "." else f"{rel}/{name}", os.path.join(folder, name))
+                  for name in names if name.endswith(".py")]
     digest = hashlib.sha256()
-    for path in sorted(package_dir.rglob("*.py")):
-        digest.update(path.relative_to(package_dir).as_posix().encode())
+    for rel, path in sorted(files):
+        digest.update(rel.encode())
         digest.update(b"\0")
-        digest.update(path.read_bytes())
+        with open(path, "rb") as f:
+            digest.update(f.read())
         digest.update(b"\0")
     return digest.hexdigest()
 

@@ -13,17 +13,23 @@ counted, 16.1.2), :mod:`.occlusion_culling` (occlusion culling front to back wit
 the fixture's ``[visibility]`` table) and :mod:`.driver` (``render_scene(scene)``: renders what
 ``select_objects`` selects with :func:`impl.render.render`).
 """
-from .bsp import TriangleBSP, build_triangle_bsp
-from .driver import render_scene
-from .frustum import classify_boxes, frustum_planes, outcodes, spheres_visible
-from .grid import Grid
-from .object_bsp import ObjectBSP
-from .octree import Octree, SpatialTree
-from .portal import Portal, PortalGraph
-from .pvs import compute_pvs
-from .quadtree import Quadtree
-from .select import METHOD_KEYS, Selection, select_objects
-from .view import View, view_from_camera
+from impl._lazy import lazy_exports
+
+# Submodules are imported on first use of one of their names (impl._lazy): rendering a fixture
+# without a [visibility] table imports only the driver.
+__getattr__, __dir__ = lazy_exports(__name__, {
+    ".bsp": ("TriangleBSP", "build_triangle_bsp"),
+    ".driver": ("render_scene",),
+    ".frustum": ("classify_boxes", "frustum_planes", "outcodes", "spheres_visible"),
+    ".grid": ("Grid",),
+    ".object_bsp": ("ObjectBSP",),
+    ".octree": ("Octree", "SpatialTree"),
+    ".portal": ("Portal", "PortalGraph"),
+    ".pvs": ("compute_pvs",),
+    ".quadtree": ("Quadtree",),
+    ".select": ("METHOD_KEYS", "Selection", "select_objects"),
+    ".view": ("View", "view_from_camera"),
+})
 
 __all__ = [
     "METHOD_KEYS", "Grid", "ObjectBSP", "Octree", "Portal", "PortalGraph", "Quadtree",

@@ -15,9 +15,15 @@ import numbers
 from impl.render import RenderResult, render
 from impl.scene.limits import MAX_SSAA
 
-from .select import select_objects
-
 __all__ = ["render_scene"]
+
+
+def select_objects(scene):
+    """:func:`impl.visibility.select.select_objects`, imported on first use: the structures of
+    16.2-16.6 are loaded only for a fixture with a ``[visibility]`` table."""
+    from .select import select_objects as select
+
+    return select(scene)
 
 
 def _drawn_as(scene, ssaa):

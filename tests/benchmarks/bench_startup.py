@@ -8,7 +8,13 @@ process CPU time (user + system of the subprocess, which a loaded machine inflat
   * cold: the process wall of the first render of a canonical fixture with an empty
     ``NUMBA_CACHE_DIR`` (every kernel compiled), median of ``--cold`` runs;
   * with ``--old COMMIT``: both again for that commit, checked out into a temporary git worktree,
-    measured interleaved with this tree's runs, and the ratios new / old.
+    measured interleaved with this tree's runs, and the ratios new / old;
+  * with ``--installed PYTHON`` (repeatable): both again for the package installed in another
+    environment (e.g. a fresh venv's ``bin/python`` with the wheel and only the ``io`` extra: no
+    scipy, no cffi), with that interpreter's ``import numba`` as the anchor; it runs outside the
+    checkout, so that environment's ``impl`` is the one imported.
+Every tree's first, untimed run writes its ``.pyc`` files (``PYTHONDONTWRITEBYTECODE`` is dropped
+from the children's environment: a user's second run finds them, as an installed wheel's first).
 Writes tests/benchmarks/results/startup.md.
 """
 from __future__ import annotations
@@ -43,22 +49,30 @@ def _wall(args, env, cwd) -> tuple[float, float]:
 
 
 class Tree:
-    """A checkout of the project whose ``impl`` a subprocess imports (PYTHONPATH)."""
+    """A checkout of the project whose ``impl`` a subprocess imports (PYTHONPATH), or with
+    ``path=None`` the ``impl`` installed for ``python`` (run from ``work``, outside the checkout)."""
 
-    def __init__(self, name: str, path: Path, work: Path):
-        self.name, self.path = name, path
+    def __init__(self, name: str, path: Path | None, work: Path, python: str = sys.executable):
+        self.name, self.path, self.python = name, path, python
+        self.cwd = path or work
         self.cache = work / f"numba-{name}"
         self.out = work / f"{name}.png"
 
     def env(self, cache_dir: Path) -> dict:
-        return dict(os.environ, PYTHONPATH=str(self.path), NUMBA_CACHE_DIR=str(cache_dir))
+        env = dict(os.environ, NUMBA_CACHE_DIR=str(cache_dir))
+        env.pop("PYTHONDONTWRITEBYTECODE", None)
+        if self.path is None:
+            env.pop("PYTHONPATH", None)
+        else:
+            env["PYTHONPATH"] = str(self.path)
+        return env
 
     def render(self, fixture: str, cache_dir: Path) -> tuple[float, float]:
-        return _wall([sys.executable, "-m", "impl", "render", fixture, "-o", str(self.out)],
-                     self.env(cache_dir), self.path)
+        return _wall([self.python, "-m", "impl", "render", str((self.path or ROOT) / fixture), "-o", str(self.out)],
+                     self.env(cache_dir), self.cwd)
 
     def import_numba(self) -> tuple[float, float]:
-        return _wall([sys.executable, "-c", "import numba"], self.env(self.cache), self.path)
+        return _wall([self.python, "-c", "import numba"], self.env(self.cache), self.cwd)
 
 
 def measure(trees, repeat: int, cold_runs: int, work: Path) -> dict:
@@ -91,7 +105,7 @@ def measure(trees, repeat: int, cold_runs: int, work: Path) -> dict:
                      "cold": figures(cold[t.name])} for t in trees}
 
 
-def _report(results, old_commit, repeat, cold_runs, load) -> str:
+def _report(results, old_commit, repeat, cold_runs, load, installed=()) -> str:
     lines = ["# Process start-up (bench_startup.py)", "",
              f"{platform.node()}, python {platform.python_version()}, load average "
              f"{load[0]:.1f} -> {load[1]:.1f}; medians of {repeat} warm runs (alternated with "
@@ -99,7 +113,9 @@ def _report(results, old_commit, repeat, cold_runs, load) -> str:
              f"Warm: `python -m impl render {WARM_FIXTURE}` on a filled cache. Cold: `python -m impl "
              f"render {COLD_FIXTURE}` with an empty `NUMBA_CACHE_DIR` (fresh process).", "",
              "Wall and CPU (user + system of the process) seconds, medians; the ratios are medians of the "
-             "per-run ratios to the `import numba` run next to it.", "",
+             "per-run ratios to the `import numba` run next to it (the same interpreter's).", "",
+             *[f"`installed-{k}`: the package installed for `{python}`, run outside the checkout."
+               for k, python in enumerate(installed, 1)], *([""] if installed else []),
              "| tree | `import numba` wall / CPU | warm render wall / CPU | warm / import numba, wall | "
              "warm / import numba, CPU | cold first render wall / CPU |", "|---|---:|---:|---:|---:|---:|"]
     for name, r in results.items():
@@ -118,6 +134,9 @@ def _report(results, old_commit, repeat, cold_runs, load) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--old", help="commit to measure side by side (a temporary git worktree)")
+    parser.add_argument("--installed", metavar="PYTHON", action="append", default=[],
+                        help="also measure the impl installed for this interpreter (e.g. a venv's "
+                             "bin/python); repeatable")
     parser.add_argument("--repeat", type=int, default=7, help="warm runs per tree (default 7)")
     parser.add_argument("--cold", type=int, default=2, help="cold runs per tree (default 2)")
     args = parser.parse_args()
@@ -129,9 +148,11 @@ def main() -> None:
             subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(old_path),
                             args.old], check=True, capture_output=True)
             trees.append(Tree("old", old_path, work))
+        trees += [Tree(f"installed-{k}", None, work, python) for k, python in enumerate(args.installed, 1)]
         load_before = os.getloadavg()[0]
         results = measure(trees, args.repeat, args.cold, work)
-        text = _report(results, args.old, args.repeat, args.cold, (load_before, os.getloadavg()[0]))
+        text = _report(results, args.old, args.repeat, args.cold, (load_before, os.getloadavg()[0]),
+                       args.installed)
     finally:
         if args.old and old_path.exists():
             subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old_path)],
