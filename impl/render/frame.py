@@ -104,19 +104,57 @@ def _indices(objs) -> list[np.ndarray]:
     return out
 
 
-def _check_range(objs, tris, tri_offset, n_tri, n_vert):
-    """Every index of object o in [0, n_vert[o]) (one min and one max per object)."""
+def _pack_triangles(objs, idx, n_vert, n_tri, v_start, tri_offset, mirrored, layered, pool, threads):
+    """(tris (F, 3) int32 into the joint vertex array, winding reversed for mirroring placements;
+    tri_obj (F,) int32; opaque (F,) int64 when no object is layered, else None) of the objects'
+    index arrays ``idx``, after checking every index of object o against [0, ``n_vert[o]``) (one
+    min and one max per object). With a ``pool``, the triangles are split into ``threads`` runs
+    packed by its threads (numpy releases the GIL; the same values)."""
+    n_obj, nt = len(objs), int(n_tri.sum())
+    local = _concat(idx, 3, np.int32)          # one object: may be its mesh's array, never written
+    moved = n_obj > 1 or bool(mirrored.any())
+    tris = np.empty((nt, 3), np.int32) if moved else local
+    # one object: every triangle's object is 0 (calloc: no pass over the array)
+    tri_obj = np.zeros(nt, np.int32) if n_obj == 1 else np.empty(nt, np.int32)
+    opaque = None if layered.any() else np.empty(nt, np.int64)
+    t_end = tri_offset + n_tri
     full = np.flatnonzero(n_tri > 0)
-    if not len(full):
-        return
-    starts = 3 * tri_offset[full]
-    flat = tris.reshape(-1)
-    lo, hi = np.minimum.reduceat(flat, starts), np.maximum.reduceat(flat, starts)
-    bad = np.flatnonzero((lo < 0) | (hi >= n_vert[full]))
+
+    def pack(run):                             # triangles a <= t < b
+        a, b = run
+        objs_in = full[(tri_offset[full] < b) & (t_end[full] > a)]
+        seg = np.maximum(tri_offset[objs_in], a) - a
+        counts = np.minimum(t_end[objs_in], b) - a - seg
+        flat = local[a:b].reshape(-1)
+        lo = np.minimum.reduceat(flat, 3 * seg) if len(seg) else np.zeros(0, np.int32)
+        hi = np.maximum.reduceat(flat, 3 * seg) if len(seg) else np.zeros(0, np.int32)
+        if n_obj > 1:
+            tri_obj[a:b] = np.repeat(objs_in.astype(np.int32), counts)
+        if moved:
+            shifted = local[a:b] + np.repeat(v_start[objs_in].astype(np.int32), counts)[:, None] \
+                if n_obj > 1 else local[a:b]
+            flip = np.repeat(mirrored[objs_in], counts)
+            tris[a:b] = np.where(flip[:, None], shifted[:, [0, 2, 1]], shifted) if flip.any() else shifted
+        if opaque is not None:
+            for c in range(a, b, _FILL_BLOCK):     # small temporaries, reused by the allocator
+                opaque[c:min(b, c + _FILL_BLOCK)] = np.arange(c, min(b, c + _FILL_BLOCK))
+        return objs_in, lo, hi
+
+    runs = [(p * nt // threads, (p + 1) * nt // threads) for p in range(threads)] if pool is not None else [(0, nt)]
+    parts = list(pool.map(pack, runs)) if pool is not None else [pack(runs[0])]
+    lo, hi = np.full(n_obj, np.iinfo(np.int64).max), np.full(n_obj, np.iinfo(np.int64).min)
+    for objs_in, run_lo, run_hi in parts:
+        np.minimum.at(lo, objs_in, run_lo)
+        np.maximum.at(hi, objs_in, run_hi)
+    bad = full[(lo[full] < 0) | (hi[full] >= n_vert[full])]
     if len(bad):
-        o = int(full[bad[0]])
+        o = int(bad[0])
         raise ValueError(f"object {objs[o].name!r}: expected (F, 3) indices in [0, {n_vert[o]}), got range "
-                         f"[{lo[bad[0]]}, {hi[bad[0]]}]; fix the mesh's index list")
+                         f"[{lo[o]}, {hi[o]}]; fix the mesh's index list")
+    return tris, tri_obj, opaque
+
+
+_FILL_BLOCK = 1 << 16
 
 
 def _starts(counts) -> np.ndarray:
@@ -133,7 +171,8 @@ def _concat(arrays, width, dtype=np.float64) -> np.ndarray:
 
 def pack_frame_geometry(scene, order, view_clip, threads=1) -> Frame:
     """Transform and pack the objects ``order`` (fixture indices) of ``scene``; big frames
-    transformed on ``threads`` threads (the same values, see :mod:`impl.render.threads`)."""
+    transformed and packed on ``threads`` threads (the same values, see
+    :mod:`impl.render.threads`)."""
     order = np.asarray(order, np.int64)
     objs = [scene.objects[k] for k in order]
     n_obj = len(objs)
@@ -142,13 +181,10 @@ def pack_frame_geometry(scene, order, view_clip, threads=1) -> Frame:
     n_vert = np.array([len(o.positions) for o in objs], np.int64)
     n_tri = np.array([len(i) for i in idx], np.int64)
     v_start, tri_offset = _starts(n_vert), _starts(n_tri)
-    tri_obj = np.repeat(np.arange(n_obj, dtype=np.int32), n_tri)
-    tris = _concat(idx, 3, np.int32)        # one object: may be its mesh's array, never written
-    _check_range(objs, tris, tri_offset, n_tri, n_vert)
-    if n_obj > 1:
-        tris = tris + np.repeat(v_start.astype(np.int32), n_tri)[:, None]
-    if place.mirrored.any():
-        tris = np.where(place.mirrored[tri_obj][:, None], tris[:, [0, 2, 1]], tris)
+    layered = np.array([o.material.layered for o in objs], bool)
+    pool = executor(threads) if worth_threads(threads, triangles=int(n_tri.sum())) else None
+    tris, tri_obj, opaque = _pack_triangles(objs, idx, n_vert, n_tri, v_start, tri_offset, place.mirrored, layered,
+                                            pool, threads)
 
     detach = np.array([o.normals is None for o in objs], bool)
     positions = _concat([o.positions for o in objs], 3)
@@ -162,12 +198,11 @@ def pack_frame_geometry(scene, order, view_clip, threads=1) -> Frame:
         v_start = _starts(n_vert)
     obj_int, obj_f, textures, patterns = _materials(objs, place)
     texels, tex_info = pack_textures(textures)
-    layered = np.array([o.material.layered for o in objs], bool)
-    if layered.any():                                      # triangles are in fixture order
+    if opaque is None:                                     # triangles are in fixture order
         transparent = layered[tri_obj]
         opaque, transparent = np.flatnonzero(~transparent), np.flatnonzero(transparent)
     else:
-        opaque, transparent = np.arange(len(tris), dtype=np.int64), np.zeros(0, np.int64)
+        transparent = np.zeros(0, np.int64)
     return Frame(order, tri_offset, np.stack([v_start, v_start + n_vert], axis=1), world, normals, uvs, clip,
                  tris, tri_obj, obj_int, obj_f, texels, tex_info, patterns, opaque, transparent)
 

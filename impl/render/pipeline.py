@@ -77,8 +77,9 @@ def _raster(frame, tri_list, buf, viewport, emit=False, capacity=0, threads=1):
     on ``threads`` threads (same result)."""
     frags = _fragments(capacity) if emit else _NO_FRAGMENTS
     if not emit and worth_threads(threads, triangles=len(tri_list), samples=buf.depth.size):
-        drawn, nfrag = rasterize_threaded(frame.geometry, frame.materials, tri_list, viewport, buf,
-                                          frame.marks, executor(threads), threads)
+        every = tri_list is frame.opaque and not len(frame.transparent)     # every triangle, in order
+        drawn, nfrag = rasterize_threaded(frame.geometry, frame.materials, tri_list, viewport, buf, frame.marks,
+                                          executor(threads), threads, every)
     else:
         drawn, nfrag = rasterize(frame.geometry, frame.materials, tri_list, viewport, buf, emit, frags,
                                  frame.marks)

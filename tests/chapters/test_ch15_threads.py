@@ -91,3 +91,49 @@ def test_environment_variable_reaches_the_threaded_kernels(monkeypatch, always_t
     monkeypatch.setenv("IMPL_THREADS", "2")
     render(scene("ch15_teapot_phong"))
     assert always_threaded["raster"] == 1 and always_threaded["shade"] == 1
+
+
+def _mixed_scene():
+    """Objects split across the threads' runs of triangles: several objects, mirrored, detached,
+    layered (transparent), and one without triangles."""
+    from builders import make_material, make_object, make_scene
+
+    from impl.mesh.generators import box, uv_sphere
+    b, s = box((1.0, 2.0, 0.5)), uv_sphere(0.7, 6, 8)
+    glass = make_material(opacity=0.5)
+    return make_scene([
+        make_object(b.positions, b.indices, normals=b.normals, position=(1, 0, 5), scale=[1, 2, 3], name="box"),
+        make_object(s.positions, s.indices, position=(-1, 0, 6), scale=[-1, 1, 1], name="mirrored, detached"),
+        make_object(s.positions, np.zeros((0, 3), np.int32), name="no triangles"),
+        make_object(s.positions, s.indices, normals=s.normals, position=(0, 1, 7), material=glass, name="glass")])
+
+
+def test_frame_packing_on_several_threads_is_the_same(always_threaded):
+    """The triangle packing (index check, re-indexing, mirroring, triangle objects, triangle
+    lists) split over runs of triangles gives the one-thread arrays."""
+    from impl.render.camera import world_to_clip
+    from impl.render.frame import pack_frame_geometry
+    sc = _mixed_scene()
+    view_clip = world_to_clip(sc.camera, 64, 48)[2]
+    one = pack_frame_geometry(sc, range(4), view_clip, 1)
+    for n in (2, 3, 7):
+        many = pack_frame_geometry(sc, range(4), view_clip, n)
+        for key in ("tris", "tri_obj", "opaque", "transparent", "positions", "normals", "clip"):
+            a, b = getattr(one, key), getattr(many, key)
+            assert a.dtype == b.dtype, key
+            np.testing.assert_array_equal(a, b, err_msg=f"{key}, {n} threads")
+        assert_identical(render(sc, threads=1), render(sc, threads=n), f"mixed scene, {n} threads")
+
+
+@pytest.mark.parametrize("threads", [2, 3])
+def test_bad_indices_are_found_whichever_thread_packs_them(always_threaded, threads):
+    """The same error, naming the first bad object and its whole index range, when the bad
+    indices lie in another thread's run (the last triangle of the last object)."""
+    from builders import make_object, make_scene
+    sc = _mixed_scene()
+    quad = make_object([[0, 0, 2], [0, 1, 2], [1, 0, 2], [1, 1, 2]], [[0, 1, 2], [1, 3, 2], [2, 3, -1], [0, 1, 5]],
+                       name="broken")
+    bad = make_scene(list(sc.objects) + [quad])
+    with pytest.raises(ValueError, match=r"object 'broken': expected \(F, 3\) indices in \[0, 4\), got range "
+                                         r"\[-1, 5\]; fix the mesh's index list"):
+        render(bad, threads=threads)
