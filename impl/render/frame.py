@@ -116,41 +116,49 @@ def _pack_triangles(objs, idx, n_vert, n_tri, v_start, tri_offset, mirrored, lay
     tris = np.empty((nt, 3), np.int32) if moved else local
     # one object: every triangle's object is 0 (calloc: no pass over the array)
     tri_obj = np.zeros(nt, np.int32) if n_obj == 1 else np.empty(nt, np.int32)
-    opaque = None if layered.any() else np.empty(nt, np.int64)
-    t_end = tri_offset + n_tri
-    full = np.flatnonzero(n_tri > 0)
+    # every triangle in order when no object is layered; filled by the runs when split
+    opaque = None if layered.any() else np.empty(nt, np.int64) if pool is not None else np.arange(nt, dtype=np.int64)
+    full = np.flatnonzero(n_tri > 0)           # objects with triangles, in order
 
-    def pack(run):                             # triangles a <= t < b
-        a, b = run
-        objs_in = full[(tri_offset[full] < b) & (t_end[full] > a)]
-        seg = np.maximum(tri_offset[objs_in], a) - a
-        counts = np.minimum(t_end[objs_in], b) - a - seg
-        flat = local[a:b].reshape(-1)
-        lo = np.minimum.reduceat(flat, 3 * seg) if len(seg) else np.zeros(0, np.int32)
-        hi = np.maximum.reduceat(flat, 3 * seg) if len(seg) else np.zeros(0, np.int32)
+    def pack(a, b):
+        """Triangles a <= t < b: (objects of ``full`` in the run, their index minima, maxima)."""
+        if a == 0 and b == nt:
+            objs_in, seg, counts = full, tri_offset[full], n_tri[full] if moved else None
+        else:
+            objs_in = full[(tri_offset[full] < b) & (tri_offset[full] + n_tri[full] > a)]
+            seg = np.maximum(tri_offset[objs_in], a) - a
+            counts = np.minimum(tri_offset[objs_in] + n_tri[objs_in], b) - a - seg
+        if not len(objs_in):
+            return objs_in, np.zeros(0, np.int32), np.zeros(0, np.int32)
+        flat, starts = local[a:b].reshape(-1), 3 * seg
+        lo, hi = np.minimum.reduceat(flat, starts), np.maximum.reduceat(flat, starts)
         if n_obj > 1:
             tri_obj[a:b] = np.repeat(objs_in.astype(np.int32), counts)
         if moved:
             shifted = local[a:b] + np.repeat(v_start[objs_in].astype(np.int32), counts)[:, None] \
                 if n_obj > 1 else local[a:b]
-            flip = np.repeat(mirrored[objs_in], counts)
-            tris[a:b] = np.where(flip[:, None], shifted[:, [0, 2, 1]], shifted) if flip.any() else shifted
-        if opaque is not None:
+            flip = np.repeat(mirrored[objs_in], counts)[:, None] if mirrored[objs_in].any() else None
+            tris[a:b] = shifted if flip is None else np.where(flip, shifted[:, [0, 2, 1]], shifted)
+        if opaque is not None and pool is not None:
             for c in range(a, b, _FILL_BLOCK):     # small temporaries, reused by the allocator
                 opaque[c:min(b, c + _FILL_BLOCK)] = np.arange(c, min(b, c + _FILL_BLOCK))
         return objs_in, lo, hi
 
-    runs = [(p * nt // threads, (p + 1) * nt // threads) for p in range(threads)] if pool is not None else [(0, nt)]
-    parts = list(pool.map(pack, runs)) if pool is not None else [pack(runs[0])]
-    lo, hi = np.full(n_obj, np.iinfo(np.int64).max), np.full(n_obj, np.iinfo(np.int64).min)
-    for objs_in, run_lo, run_hi in parts:
-        np.minimum.at(lo, objs_in, run_lo)
-        np.maximum.at(hi, objs_in, run_hi)
-    bad = full[(lo[full] < 0) | (hi[full] >= n_vert[full])]
+    if pool is None:
+        _, lo, hi = pack(0, nt)
+    else:                                      # each object's extremes over the runs it spans
+        lo, hi = np.zeros(n_obj, np.int64), np.zeros(n_obj, np.int64)
+        lo[full], hi[full] = np.iinfo(np.int64).max, np.iinfo(np.int64).min
+        for objs_in, run_lo, run_hi in pool.map(lambda p: pack(p * nt // threads, (p + 1) * nt // threads),
+                                                range(threads)):
+            np.minimum.at(lo, objs_in, run_lo)
+            np.maximum.at(hi, objs_in, run_hi)
+        lo, hi = lo[full], hi[full]
+    bad = np.flatnonzero((lo < 0) | (hi >= n_vert[full]))
     if len(bad):
-        o = int(bad[0])
+        o = int(full[bad[0]])
         raise ValueError(f"object {objs[o].name!r}: expected (F, 3) indices in [0, {n_vert[o]}), got range "
-                         f"[{lo[o]}, {hi[o]}]; fix the mesh's index list")
+                         f"[{lo[bad[0]]}, {hi[bad[0]]}]; fix the mesh's index list")
     return tris, tri_obj, opaque
 
 
