@@ -68,7 +68,8 @@ class Tree:
         return env
 
     def render(self, fixture: str, cache_dir: Path) -> tuple[float, float]:
-        return _wall([self.python, "-m", "impl", "render", str((self.path or ROOT) / fixture), "-o", str(self.out)],
+        scene = (self.path or ROOT) / fixture
+        return _wall([self.python, "-m", "impl", "render", str(scene), "-o", str(self.out)],
                      self.env(cache_dir), self.cwd)
 
     def import_numba(self) -> tuple[float, float]:
@@ -120,14 +121,16 @@ def _report(results, old_commit, repeat, cold_runs, load, installed=()) -> str:
              "warm / import numba, CPU | cold first render wall / CPU |", "|---|---:|---:|---:|---:|---:|"]
     for name, r in results.items():
         n, w, c = r["numba"], r["warm"], r["cold"]
+        cold = f"{c['wall']:.1f} / {c['cpu']:.1f}" if cold_runs else "not run"
         lines.append(f"| {name} | {n['wall']:.2f} / {n['cpu']:.2f} | {w['wall']:.2f} / {w['cpu']:.2f} | "
-                     f"{w['wall_ratio']:.2f} | {w['cpu_ratio']:.2f} | {c['wall']:.1f} / {c['cpu']:.1f} |")
+                     f"{w['wall_ratio']:.2f} | {w['cpu_ratio']:.2f} | {cold} |")
     if "old" in results:
         new, old = results["this"], results["old"]
+        cold = (f", cold first render wall {new['cold']['wall'] / old['cold']['wall']:.2f}x "
+                f"(CPU {new['cold']['cpu'] / old['cold']['cpu']:.2f}x)" if cold_runs else "")
         lines += ["", f"Against `{old_commit}` (measured interleaved in the same run): warm wall "
-                  f"{new['warm']['wall'] / old['warm']['wall']:.2f}x (CPU {new['warm']['cpu'] / old['warm']['cpu']:.2f}x), "
-                  f"cold first render wall {new['cold']['wall'] / old['cold']['wall']:.2f}x "
-                  f"(CPU {new['cold']['cpu'] / old['cold']['cpu']:.2f}x)."]
+                  f"{new['warm']['wall'] / old['warm']['wall']:.2f}x (CPU {new['warm']['cpu'] / old['warm']['cpu']:.2f}x)"
+                  f"{cold}."]
     return "\n".join(lines) + "\n"
 
 
