@@ -54,13 +54,20 @@ def main(argv=None, *, own_process: bool = False) -> int:
     """The command; ``own_process``: this process runs only the command (``python -m impl``),
     so the imported modules may be frozen out of the garbage collector (see the module doc)."""
     args = _parser().parse_args(argv)
-    freeze = gc.freeze if own_process else _keep_collector
+    freeze = _freeze_imports if own_process else _keep_collector
     try:
         return _render(args, freeze)
     except KeyboardInterrupt:
         print(f"interrupted; {args.output} was not written (any previous file there is unchanged)",
               file=sys.stderr)
         return 130
+
+
+def _freeze_imports() -> None:
+    """``gc.freeze()`` the first time only: a process that runs the command several times (runpy,
+    as the robustness tests' batches do) must not freeze what an earlier run left to collect."""
+    if not gc.get_freeze_count():
+        gc.freeze()
 
 
 def _keep_collector() -> None:

@@ -61,6 +61,37 @@ def test_render_freezes_the_imported_modules_out_of_the_collector(tmp_path):
     assert held["frozen"] >= int(numba_objects), (held["frozen"], numba_objects)
 
 
+#: runs the command twice in one process (as the robustness batches do), leaving a reference
+#: cycle between the runs; prints whether the collector could still free it afterwards
+TWICE = """
+import gc, runpy, sys, weakref
+scene, out = sys.argv[1:]
+class Node: pass
+def run():
+    sys.argv = ["impl", "render", scene, "-o", out]
+    try:
+        runpy.run_module("impl", run_name="__main__", alter_sys=True)
+    except SystemExit:
+        pass
+run()
+a, b = Node(), Node()
+a.other, b.other = b, a
+probe = weakref.ref(a)
+del a, b
+run()
+gc.collect()
+print("collected" if probe() is None else "frozen")
+"""
+
+
+def test_a_second_run_in_the_same_process_freezes_nothing_more(tmp_path):
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
+    args = [sys.executable, "-c", TWICE, str(SCENES / "ch15_sphere_lit.toml"), str(tmp_path / "s.png")]
+    proc = subprocess.run(args, cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.split() == ["collected"], proc.stdout + proc.stderr
+
+
 def test_visibility_fixture_still_loads_its_structures(tmp_path):
     proc, held = run_cli(tmp_path, "render", SCENES / "ch16_grid_city.toml", "-o", tmp_path / "g.png")
     assert proc.returncode == 0, proc.stderr
