@@ -36,6 +36,7 @@ def bin_triangles(tris, tri_obj, obj_int, tri_list, every, cull, screen, window,
     can cover, or, covering none, the band of the thread that counts it (the owner of its first
     row, as :func:`impl.render.raster.rasterize_rows` decides); a triangle that needs clipping
     goes to every thread (its rows are known only after clipping)."""
+    mask = threads - 1 if threads & (threads - 1) == 0 else -1     # b % threads as b & mask (no division)
     for k in range(k0, k1):
         t = k if every else tri_list[k]
         ia, ib, ic = tris[t, 0], tris[t, 1], tris[t, 2]
@@ -55,7 +56,7 @@ def bin_triangles(tris, tri_obj, obj_int, tri_list, every, cull, screen, window,
                 else:
                     lo_band = hi_band = min(max(lo, window[1]), window[3] - 1) // ROW_BAND
         if hi_band >= lo_band:
-            g = lo_band % threads
+            g = lo_band & mask if mask >= 0 else lo_band % threads
             for _ in range(hi_band - lo_band + 1):     # bands lo_band.. belong to g, g + 1, ...
                 lists[g, counts[g]] = t
                 counts[g] += 1
