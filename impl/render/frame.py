@@ -114,8 +114,8 @@ def _pack_triangles(objs, idx, n_vert, n_tri, v_start, tri_offset, mirrored, lay
     local = _concat(idx, 3, np.int32)          # one object: may be its mesh's array, never written
     moved = n_obj > 1 or bool(mirrored.any())
     tris = np.empty((nt, 3), np.int32) if moved else local
-    # one object: every triangle's object is 0 (calloc: no pass over the array)
-    tri_obj = np.zeros(nt, np.int32) if n_obj == 1 else np.empty(nt, np.int32)
+    # one object on one thread: every triangle's object is 0 (calloc: no pass over the array)
+    tri_obj = np.zeros(nt, np.int32) if n_obj == 1 and pool is None else np.empty(nt, np.int32)
     # every triangle in order when no object is layered; filled by the runs when split
     opaque = None if layered.any() else np.empty(nt, np.int64) if pool is not None else np.arange(nt, dtype=np.int64)
     full = np.flatnonzero(n_tri > 0)           # objects with triangles, in order
@@ -134,6 +134,8 @@ def _pack_triangles(objs, idx, n_vert, n_tri, v_start, tri_offset, mirrored, lay
         lo, hi = np.minimum.reduceat(flat, starts), np.maximum.reduceat(flat, starts)
         if n_obj > 1:
             tri_obj[a:b] = np.repeat(objs_in.astype(np.int32), counts)
+        elif pool is not None:
+            tri_obj[a:b] = 0
         if moved:
             shifted = local[a:b] + np.repeat(v_start[objs_in].astype(np.int32), counts)[:, None] \
                 if n_obj > 1 else local[a:b]

@@ -37,7 +37,7 @@ __all__ = ["ROW_BAND", "edge_function", "fragment_alpha", "is_top_left", "raster
 
 #: sample rows per band when the rows are shared out between threads: thread g of T draws the
 #: bands b with b % T == g (interleaved, so a centred object keeps every thread busy)
-ROW_BAND = 8
+ROW_BAND = 16
 _ALL_ROWS = (1, 0)   # (row groups, this group): group 0 of 1 owns every row
 
 
