@@ -17,8 +17,11 @@ and ``threads=N`` alternately and reports two speed-ups, 1 thread / N threads:
   with the machine's load, so this figure is comparable between runs; "work" is the N-thread
   frame's total CPU over the one-thread frame's (what splitting the work adds).
 
-Each figure is the median over rounds of the per-round median over frames. Writes
-tests/benchmarks/results/threads.md.
+Each figure is the median over rounds of the per-round median over frames. A second CPU
+critical path column takes the fastest frame of all rounds on each side (the one-thread CPU time
+and the critical path, each a minimum): contention from other processes only ever adds CPU time
+(cache and memory misses), so on a loaded machine the minima are the steadier estimate; the
+median column is kept as before. Writes tests/benchmarks/results/threads.md.
 """
 from __future__ import annotations
 
@@ -93,7 +96,8 @@ def wall(fn, threads, frames):
 
 
 def critical_path(fn, threads, frames):
-    """(median CPU time of the N-thread frames, median critical path), on a RecordingPool."""
+    """(median CPU time of the N-thread frames, median critical path, fastest critical path), on
+    a RecordingPool."""
     pool = RecordingPool(threads)
     real = pipeline.executor, frame_mod.executor
     pipeline.executor = frame_mod.executor = lambda n: pool
@@ -107,16 +111,17 @@ def critical_path(fn, threads, frames):
             path.append(cpu[-1] - pool.saved)
     finally:
         pipeline.executor, frame_mod.executor = real
-    return statistics.median(cpu), statistics.median(path)
+    return statistics.median(cpu), statistics.median(path), min(path)
 
 
 def one_thread_cpu(fn, frames):
+    """(median, fastest) CPU time of the one-thread frames."""
     times = []
     for k in range(frames):
         start = time.thread_time()
         fn(1, k + 1)
         times.append(time.thread_time() - start)
-    return statistics.median(times)
+    return statistics.median(times), min(times)
 
 
 def main(argv=None) -> int:
@@ -135,13 +140,17 @@ def main(argv=None) -> int:
     for _ in range(args.rounds):
         for name, fn in todo:
             frames = args.frames if "sphere" in name else 4 * args.frames
-            r = rows.setdefault(name, {"w1": [], "wn": [], "c1": [], "cn": [], "path": []})
+            r = rows.setdefault(name, {"w1": [], "wn": [], "c1": [], "c1_min": [], "cn": [], "path": [],
+                                       "path_min": []})
             r["w1"].append(wall(fn, 1, frames))
             r["wn"].append(wall(fn, n, frames))
-            r["c1"].append(one_thread_cpu(fn, frames))
-            cpu, path = critical_path(fn, n, frames)
+            c1, c1_min = one_thread_cpu(fn, frames)
+            r["c1"].append(c1)
+            r["c1_min"].append(c1_min)
+            cpu, path, path_min = critical_path(fn, n, frames)
             r["cn"].append(cpu)
             r["path"].append(path)
+            r["path_min"].append(path_min)
     load.append(os.getloadavg()[0])
     med = statistics.median
     lines = ["# Both cores (`tests/benchmarks/bench_threads.py`)", "",
@@ -149,12 +158,14 @@ def main(argv=None) -> int:
              f"{platform.python_version()}; median over {args.rounds} rounds of the median over {args.frames} "
              f"frames (x4 for the fixtures); 1-minute load average {load[0]:.1f} before, {load[1]:.1f} after.", "",
              f"| frame | 1 thread (ms) | {n} threads (ms) | wall speed-up | CPU critical path speed-up | "
-             f"work {n} threads / 1 |", "|---|---:|---:|---:|---:|---:|"]
+             f"same, fastest frames | 1 thread CPU (ms) | critical path (ms) | work {n} threads / 1 |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for name, r in rows.items():
         lines.append(f"| {name} | {1e3 * med(r['w1']):.1f} | {1e3 * med(r['wn']):.1f} | "
                      f"{med(a / c for a, c in zip(r['w1'], r['wn'])):.2f} | "
                      f"{med(a / c for a, c in zip(r['c1'], r['path'])):.2f} | "
-                     f"{med(c / a for a, c in zip(r['c1'], r['cn'])):.2f} |")
+                     f"{min(r['c1_min']) / min(r['path_min']):.2f} | {1e3 * med(r['c1']):.1f} | "
+                     f"{1e3 * med(r['path']):.1f} | {med(c / a for a, c in zip(r['c1'], r['cn'])):.2f} |")
     lines.append("")
     text = "\n".join(lines)
     out = ROOT / "tests" / "benchmarks" / "results" / "threads.md"
