@@ -11,6 +11,10 @@ defined under ``impl/``, stamp the cache with a fingerprint of every ``.py`` fil
 Where the cache lives (the same places numba uses, in numba's order of preference):
 ``$NUMBA_CACHE_DIR`` when set (a CI machine can keep that folder between runs), else the
 ``__pycache__`` folder next to each kernel module, else numba's user-wide cache folder.
+
+The package's kernels are compiled with ``no_cfunc_wrapper=True``: numba otherwise builds, for
+every compiled function, a C-callable wrapper that only a kernel passed as a first-class function
+value would use (none is), a few milliseconds of each cold compile.
 """
 from __future__ import annotations
 

@@ -17,7 +17,7 @@ CULL_NONE = 2  # both sides
 INF = math.inf
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def book_ray_triangle(ox, oy, oz, dx, dy, dz, ax, ay, az, bx, by, bz, cx, cy, cz, min_t, cull):
     """13.16 ``rayTriangleIntersect(rayOrg, rayDelta, p0=a, p1=b, p2=c, minT)``.
 
@@ -81,7 +81,7 @@ def book_ray_triangle(ox, oy, oz, dx, dy, dz, ax, ay, az, bx, by, bz, cx, cy, cz
     return t, alpha, beta
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def _woo_axis(org, delta, lo, hi):
     """One axis of Woo's test: ``(t, normal_sign, outside, miss)``; a NaN anywhere is a miss
     (as the triangle, sphere and plane tests: no comparison with NaN succeeds)."""
@@ -100,7 +100,7 @@ def _woo_axis(org, delta, lo, hi):
     return -1.0, 0.0, False, False
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def woo_ray_box(ox, oy, oz, dx, dy, dz, x0, y0, z0, x1, y1, z1):
     """13.17 ``AABB3::rayIntersect`` -> ``(t, axis, sign)``.
 
@@ -135,7 +135,7 @@ def woo_ray_box(ox, oy, oz, dx, dy, dz, x0, y0, z0, x1, y1, z1):
     return t, which, sign
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def rays_triangles_pairs(org, delta, a, b, c, min_t, cull, out_t, out_b1, out_b2):
     """Pair k: ray k against triangle k (all inputs (N, 3) / (N,))."""
     for k in range(org.shape[0]):
@@ -147,7 +147,7 @@ def rays_triangles_pairs(org, delta, a, b, c, min_t, cull, out_t, out_b1, out_b2
         out_t[k], out_b1[k], out_b2[k] = t, alpha, beta
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def rays_nearest_triangle(org, delta, a, b, c, min_t, cull, out_t, out_index, out_b1, out_b2):
     """Each of R rays against all T triangles, keeping the nearest hit (minT shrinks, 13.16)."""
     for r in range(org.shape[0]):
@@ -165,7 +165,7 @@ def rays_nearest_triangle(org, delta, a, b, c, min_t, cull, out_t, out_index, ou
         out_b1[r], out_b2[r] = best_alpha, best_beta
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def rays_boxes_pairs(org, delta, lo, hi, out_t, out_normal):
     """Pair k: ray k against box k with Woo's test (all inputs (N, 3))."""
     for k in range(org.shape[0]):

@@ -9,7 +9,7 @@ import math
 
 import numba as nb
 
-_jit = nb.njit(cache=True, nogil=True, fastmath=False)
+_jit = nb.njit(cache=True, nogil=True, fastmath=False, no_cfunc_wrapper=True)
 
 
 @_jit

@@ -23,7 +23,7 @@ class CacheStats:
         return self.misses / self.triangles if self.triangles else 0.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, no_cfunc_wrapper=True)
 def _fifo_misses(flat, vertex_count, cache_size):
     inserted = np.full(vertex_count, -(1 << 60), dtype=np.int64)
     misses = 0
@@ -47,7 +47,7 @@ def simulate_fifo_cache(indices, cache_size=16) -> CacheStats:
     return CacheStats(int(_fifo_misses(flat, count, cache_size)), len(indices))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, no_cfunc_wrapper=True)
 def _vertex_score(position, remaining, cache_size):
     if remaining == 0:
         return -1.0
@@ -57,7 +57,7 @@ def _vertex_score(position, remaining, cache_size):
     return score + 2.0 / np.sqrt(remaining)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, no_cfunc_wrapper=True)
 def _forsyth_order(indices, vertex_count, cache_size):
     triangles = indices.shape[0]
     valence = np.zeros(vertex_count, dtype=np.int64)

@@ -36,12 +36,12 @@ def _cell_neighbours(positions, cell_size):
     return cell_of.ravel(), order, starts, neighbours
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, no_cfunc_wrapper=True)
 def _representatives(positions, extra, extra_tol, normals, min_cos, cell_of, order, starts,
-                     neighbours, tol2):
-    count = positions.shape[0]
-    rep = np.arange(count)
-    for i in range(count):
+                     neighbours, tol2, rep):
+    """``rep`` (V,) int64, given as 0, 1, ..., V - 1 (from numpy: a compiled np.arange would cost
+    a compile of its own), gets each vertex's representative."""
+    for i in range(positions.shape[0]):
         best = i
         for k in range(neighbours.shape[1]):
             cell = neighbours[cell_of[i], k]
@@ -94,10 +94,12 @@ def weld_map(positions, tolerance, *, uvs=None, normals=None, min_normal_cos=Non
     use_normals = normals is not None and min_normal_cos is not None
     normal_array = (np.ascontiguousarray(normals, dtype=np.float64) if use_normals
                     else np.zeros((len(positions), 0)))
-    return _representatives(positions, extra, float(tolerance), normal_array,
-                            float(min_normal_cos) if use_normals else -2.0,
-                            cell_of, order, starts, neighbours,
-                            math.inf if tolerance > 1e150 else float(tolerance) ** 2)
+    rep = np.arange(len(positions), dtype=np.int64)
+    _representatives(positions, extra, float(tolerance), normal_array,
+                     float(min_normal_cos) if use_normals else -2.0,
+                     cell_of, order, starts, neighbours,
+                     math.inf if tolerance > 1e150 else float(tolerance) ** 2, rep)
+    return rep
 
 
 def delete_degenerate_triangles(mesh: TriMesh) -> TriMesh:

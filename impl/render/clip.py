@@ -48,7 +48,7 @@ def outcodes(clip: np.ndarray, style: str = "opengl") -> np.ndarray:
     return np.where(np.all(np.isfinite(clip), axis=-1), code, np.int32(NON_FINITE)).astype(np.int32)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def outcode(x, y, z, w, directx):
     """Eq. 15.3 outcode of one clip-space point (the compiled twin of ``outcodes``)."""
     if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z) and math.isfinite(w)):
@@ -69,7 +69,13 @@ def outcode(x, y, z, w, directx):
     return code
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
+def trivially_rejected(ca, cb, cc):
+    """All three vertices outside one clip plane, or a vertex not finite (15.9.2)."""
+    return (ca & cb & cc) != 0 or ca == NON_FINITE or cb == NON_FINITE or cc == NON_FINITE
+
+
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def clip_polygon_plane(src, n, dist, dst):
     """One Sutherland-Hodgman pass (15.9.2, fig. 15.25) of the n rows of ``src`` (each a vertex
     with any attributes) against a plane, given the signed distance of each vertex (inside iff
@@ -102,7 +108,7 @@ def clip_polygon_plane(src, n, dist, dst):
     return m if m >= 3 else 0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def clip_homogeneous(poly, n, scratch, dist, directx):
     """Clip the polygon in ``poly[:n]`` (columns x, y, z, w, then attributes) against the six
     clip planes in turn, ping-ponging through ``scratch``; the result is left in ``poly``.

@@ -35,7 +35,7 @@ def barycentric_affine(triangle: np.ndarray) -> np.ndarray:
     return np.linalg.solve(np.c_[points, np.ones(4)], b)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def pattern_rgb(patterns, obj, px, py, pz, colours, out):
     """Write into ``out[:3]`` the fig. 12.20 colour of world point (px, py, pz) for the pattern
     ``patterns[obj]`` (a (4, 3) affine barycentric map); ``colours`` = BARYCENTRIC_COLOURS."""

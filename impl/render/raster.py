@@ -27,7 +27,8 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from impl.render.clip import NON_FINITE, clip_homogeneous, outcode
+from impl.render.clip import outcode, trivially_rejected
+from impl.render.clip_pass import clipped_polygons
 from impl.render.layout import (CULL_BACK, CULL_FRONT, MAX_CLIPPED_VERTICES, O_CULL, O_CUTOFF,
                                 O_HAS_UV, O_MIRRORED, O_OPACITY, O_TEX, DrawnMarks, Fragments,
                                 Geometry, Materials, SampleBuffers, Viewport)
@@ -41,7 +42,7 @@ ROW_BAND = 16
 _ALL_ROWS = (1, 0)   # (row groups, this group): group 0 of 1 owns every row
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def edge_function(ax, ay, bx, by, px, py):
     """(b - a) x (p - a) in y-down screen space, exactly antisymmetric in a and b."""
     if ay > by or (ay == by and ax > bx):
@@ -49,14 +50,14 @@ def edge_function(ax, ay, bx, by, px, py):
     return (bx - ax) * (py - ay) - (by - ay) * (px - ax)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def is_top_left(ax, ay, bx, by):
     """Top or left edge a->b of a clockwise (y-down) triangle."""
     dy = by - ay
     return dy < 0.0 or (dy == 0.0 and bx > ax)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def fragment_alpha(materials, obj, b0, b1, b2, ia, ib, ic, uvs, rgba):
     """alpha = opacity * texture alpha at the fragment (uv interpolated, or the barycentrics
     (b1, b2) of the listed index order when the mesh has no uvs)."""
@@ -85,15 +86,11 @@ class ScreenVertices(NamedTuple):
 
 class Polygon(NamedTuple):
     """Scratch rows of one triangle's screen polygon (after clipping): screen x, y, 1/w and the
-    barycentrics of the original triangle at each vertex; ``clip``, ``scratch``, ``dist`` are the
-    clipper's homogeneous rows (x, y, z, w, b0, b1, b2) and plane distances."""
+    barycentrics of the original triangle at each vertex."""
     x: np.ndarray
     y: np.ndarray
     inv_w: np.ndarray
     bary: np.ndarray
-    clip: np.ndarray
-    scratch: np.ndarray
-    dist: np.ndarray
 
 
 class Triangle(NamedTuple):
@@ -120,31 +117,30 @@ class RasterPass(NamedTuple):
 
 
 # -- stage 1, setup: outcodes (eq. 15.3) and the screen mapping (eq. 15.6) of every vertex -------
-@njit(cache=True, error_model="numpy", nogil=True)
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy", nogil=True)
 def setup_vertices(clip, directx, wn, hn, screen, v0, v1):
-    """Outcode, screen x, y (sample units) and 1/w of the clip-space vertices v0 <= v < v1."""
+    """Outcode, screen x, y (sample units) and 1/w of the clip-space vertices v0 <= v < v1.
+    Returns how many of them are outside the view volume (outcode not 0)."""
+    outside = 0
     for v in range(v0, v1):
-        screen.codes[v] = outcode(clip[v, 0], clip[v, 1], clip[v, 2], clip[v, 3], directx)
+        code = outcode(clip[v, 0], clip[v, 1], clip[v, 2], clip[v, 3], directx)
+        screen.codes[v] = code
+        outside += code != 0
         inv = 1.0 / clip[v, 3]
         screen.x[v] = (clip[v, 0] * inv * 0.5 + 0.5) * wn
         screen.y[v] = (0.5 - clip[v, 1] * inv * 0.5) * hn
         screen.inv_w[v] = inv
+    return outside
 
 
-@njit(cache=True, error_model="numpy")
-def trivially_rejected(ca, cb, cc):
-    """All three vertices outside one clip plane, or a vertex not finite (15.9.2)."""
-    return (ca & cb & cc) != 0 or ca == NON_FINITE or cb == NON_FINITE or cc == NON_FINITE
-
-
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def signed_area(ax, ay, bx, by, cx, cy):
     """Twice the signed screen area; > 0 = clockwise on screen (y down) = front-facing."""
     return (bx - ax) * (cy - ay) - (cx - ax) * (by - ay)
 
 
 # -- stage 3, cull (15.9.1) ----------------------------------------------------------------------
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def culled(area, cull):
     """Degenerate or non-finite, or removed by the object's cull mode."""
     if not (area != 0.0 and math.isfinite(area)):
@@ -152,8 +148,8 @@ def culled(area, cull):
     return (cull == CULL_BACK and area < 0.0) or (cull == CULL_FRONT and area > 0.0)
 
 
-# -- stage 2, clip: the screen polygon of one triangle -------------------------------------------
-@njit(cache=True, error_model="numpy", inline="always")
+# -- stage 2, clip: the screen polygon of one triangle (crossing ones: impl.render.clip_pass) ----
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy", inline="always")
 def load_inside(tri, screen, poly):
     """A triangle inside the view volume: its projected vertices, unclipped. Returns 3."""
     for k in range(3):
@@ -164,35 +160,21 @@ def load_inside(tri, screen, poly):
     return 3
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def clip_and_project(clip, tri, directx, wn, hn, poly):
-    """Clip a triangle crossing the view volume's planes (Sutherland-Hodgman, 15.9.2), carrying
-    the barycentrics of its corners, and project the polygon (eq. 15.6). Returns the vertex
-    count, 0 when nothing is left or a vertex does not project to a finite point."""
-    rows = poly.clip
-    for k in range(3):
-        v = tri.ia if k == 0 else (tri.ib if k == 1 else tri.ic)
-        for c in range(4):
-            rows[k, c] = clip[v, c]
-        for c in range(3):
-            rows[k, 4 + c] = 1.0 if c == k else 0.0
-    n = clip_homogeneous(rows, 3, poly.scratch, poly.dist, directx)
-    if n < 3:
-        return 0
-    ok = True
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy", inline="always")
+def load_clipped(clipped, t, poly):
+    """A triangle crossing the view volume's planes: its screen polygon, clipped and projected
+    before the scan (:mod:`impl.render.clip_pass`). Returns the vertex count, 0 when nothing is
+    left or a vertex does not project to a finite point."""
+    s = clipped.slot[t]
+    n = clipped.count[s]
     for k in range(n):
-        inv = 1.0 / rows[k, 3]
-        poly.x[k] = (rows[k, 0] * inv * 0.5 + 0.5) * wn
-        poly.y[k] = (0.5 - rows[k, 1] * inv * 0.5) * hn
-        poly.inv_w[k] = inv
+        poly.x[k], poly.y[k], poly.inv_w[k] = clipped.x[s, k], clipped.y[s, k], clipped.inv_w[s, k]
         for c in range(3):
-            poly.bary[k, c] = rows[k, 4 + c]
-        if not (math.isfinite(poly.x[k]) and math.isfinite(poly.y[k]) and inv > 0.0):
-            ok = False
-    return n if ok else 0
+            poly.bary[k, c] = clipped.bary[s, k, c]
+    return n
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def sample_rows(y0, y1, y2, window):
     """The sample rows [lo, hi] whose centres a screen triangle's y extent can cover."""
     lo = max(window[1], int(math.ceil(min(y0, y1, y2) - 0.5)))
@@ -200,14 +182,14 @@ def sample_rows(y0, y1, y2, window):
     return lo, hi
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def own_row(py, rows):
     """Sample row ``py`` belongs to row group ``rows[1]`` of ``rows[0]`` (interleaved bands of
     ROW_BAND rows; one group of one owns every row)."""
     return rows[0] == 1 or (py // ROW_BAND) % rows[0] == rows[1]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def owns_any_row(lo, hi, rows):
     """Some row in [lo, hi] belongs to this row group."""
     if rows[0] == 1:
@@ -219,7 +201,7 @@ def owns_any_row(lo, hi, rows):
 
 
 # -- stages 4-6, scan: coverage, depth test, fragment output -------------------------------------
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy", inline="always")
 def scan_triangle(tri, poly, i0, i1, i2, r1, r2, rpass, geometry, materials, nfrag, rgba):
     """Coverage of one clockwise screen triangle (polygon vertices i0, i1, i2) at the sample
     centres of the rows this pass owns (edge functions, top-left rule), the depth test on
@@ -291,7 +273,7 @@ def scan_triangle(tri, poly, i0, i1, i2, r1, r2, rpass, geometry, materials, nfr
     return nfrag
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy", inline="always")
 def interpolation_basis(poly, n):
     """(r1, r2): the fan triangle (0, r1, r2) of largest area of the screen polygon, oriented
     clockwise. 1/w and b/w are affine in screen space over the whole polygon (15.6), so every fan
@@ -308,31 +290,28 @@ def interpolation_basis(poly, n):
     return r1, r2
 
 
-@njit(cache=True, error_model="numpy")
-def sample_window(viewport, hn, wn):
-    """The scissor rectangle (pixels) in samples, clamped to the buffer: x0, y0, x1, y1."""
-    window = np.empty(4, np.int64)
+def sample_window(viewport, hn, wn) -> np.ndarray:
+    """The scissor rectangle (pixels) in samples, clamped to the buffer: int64 x0, y0, x1, y1."""
     n_ss, scissor = viewport.n_ss, viewport.scissor
-    window[0], window[1] = max(0, scissor[0] * n_ss), max(0, scissor[1] * n_ss)
-    window[2], window[3] = min(wn, scissor[2] * n_ss), min(hn, scissor[3] * n_ss)
-    return window
+    return np.array([max(0, scissor[0] * n_ss), max(0, scissor[1] * n_ss),
+                     min(wn, scissor[2] * n_ss), min(hn, scissor[3] * n_ss)], np.int64)
 
 
-@njit(cache=True, error_model="numpy")
-def new_polygon():
+def new_polygon() -> Polygon:
+    """Scratch rows for one triangle's screen polygon (:class:`Polygon`)."""
     n = MAX_CLIPPED_VERTICES
-    return Polygon(np.empty(n), np.empty(n), np.empty(n), np.empty((n, 3)), np.empty((n, 7)),
-                   np.empty((n, 7)), np.empty(n))
+    return Polygon(np.empty(n), np.empty(n), np.empty(n), np.empty((n, 3)))
 
 
-@njit(cache=True, error_model="numpy", nogil=True, _nrt=False)
-def rasterize_rows(geometry, materials, tri_list, rpass, marks, screen, poly, rgba):
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy", nogil=True, _nrt=False)
+def rasterize_rows(geometry, materials, tri_list, rpass, marks, screen, clipped, poly, rgba):
     """The triangles ``tri_list`` in order, drawn into the sample rows of the pass's row group
-    (see :func:`rasterize`); a triangle is counted and marked by the group owning its first
-    row (by group 0 when it was clipped); ``poly`` (a Polygon) and ``rgba`` (4,) are scratch.
+    (see :func:`rasterize`); ``screen``: the vertex setup, ``clipped``: the polygons of the
+    triangles crossing a clip plane (:func:`impl.render.clip_pass.clipped_polygons`); a
+    triangle is counted and marked by the group owning its first row (by group 0 when it was
+    clipped); ``poly`` (a Polygon) and ``rgba`` (4,) are scratch.
     Returns (triangles counted, fragments). Compiled without reference counting (it allocates
     nothing): the arrays of the named tuples are read in the loop without atomic increments."""
-    hn, wn = rpass.buf.depth.shape
     window, rows = rpass.window, rpass.rows
     tris = geometry.tris
     drawn = 0
@@ -359,7 +338,7 @@ def rasterize_rows(geometry, materials, tri_list, rpass, marks, screen, poly, rg
             n = load_inside(tri, screen, poly)
         else:
             counts = rows[1] == 0
-            n = clip_and_project(geometry.clip, tri, rpass.viewport.directx, wn, hn, poly)
+            n = load_clipped(clipped, t, poly)
             if n < 3:
                 continue
         counted = not counts
@@ -383,12 +362,11 @@ def rasterize_rows(geometry, materials, tri_list, rpass, marks, screen, poly, rg
     return drawn, nfrag
 
 
-@njit(cache=True, error_model="numpy")
-def new_screen_vertices(n):
+def new_screen_vertices(n) -> ScreenVertices:
+    """Uninitialised stage-1 results for n vertices (filled by :func:`setup_vertices`)."""
     return ScreenVertices(np.empty(n, np.int64), np.empty(n), np.empty(n), np.empty(n))
 
 
-@njit(cache=True, error_model="numpy")
 def rasterize(geometry, materials, tri_list, viewport, buf, emit, frags, marks):
     """Rasterise the triangles ``tri_list`` (indices into ``geometry.tris``) in order.
 
@@ -402,10 +380,15 @@ def rasterize(geometry, materials, tri_list, viewport, buf, emit, frags, marks):
     evaluated only where it can be seen, 15.8).
     Stages: setup (outcodes and projection of every vertex, once), then per triangle trivial
     reject, clip (only triangles crossing a plane; the others take the direct path), cull, and
-    the scan of each fan triangle: coverage, depth test, fragment output.
+    the scan of each fan triangle: coverage, depth test, fragment output. Plain Python around
+    the two compiled stages (:func:`setup_vertices`, :func:`rasterize_rows`): a compiled wrapper
+    would cost a compile of its own, with every stage it calls linked in and optimised again.
     """
     hn, wn = buf.depth.shape
-    screen = new_screen_vertices(geometry.clip.shape[0])
-    setup_vertices(geometry.clip, viewport.directx, wn, hn, screen, 0, geometry.clip.shape[0])
+    nv = geometry.clip.shape[0]
+    screen = new_screen_vertices(nv)
+    outside = setup_vertices(geometry.clip, viewport.directx, wn, hn, screen, 0, nv)
+    clipped = clipped_polygons(geometry, tri_list, screen, viewport.directx, wn, hn, outside)
     rpass = RasterPass(viewport, sample_window(viewport, hn, wn), _ALL_ROWS, emit, buf, frags)
-    return rasterize_rows(geometry, materials, tri_list, rpass, marks, screen, new_polygon(), np.empty(4))
+    return rasterize_rows(geometry, materials, tri_list, rpass, marks, screen, clipped, new_polygon(),
+                          np.empty(4))

@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from impl.render.clip_pass import clipped_polygons
 from impl.render.layout import O_CULL, Fragments
 from impl.render.raster import (ROW_BAND, RasterPass, culled, new_polygon, new_screen_vertices,
                                 rasterize_rows, sample_rows, sample_window, setup_vertices,
@@ -74,8 +75,9 @@ def rasterize_threaded(geometry, materials, tri_list, viewport, buf, marks, pool
     hn, wn = buf.depth.shape
     nv, nt = geometry.clip.shape[0], tri_list.shape[0]
     screen = new_screen_vertices(nv)
-    list(pool.map(lambda r: setup_vertices(geometry.clip, viewport.directx, wn, hn, screen, r[0], r[1]),
-                  _runs(nv, threads)))
+    outside = sum(pool.map(lambda r: setup_vertices(geometry.clip, viewport.directx, wn, hn, screen, r[0], r[1]),
+                           _runs(nv, threads)))
+    clipped = clipped_polygons(geometry, tri_list, screen, viewport.directx, wn, hn, outside)
     window = sample_window(viewport, hn, wn)
     runs = _runs(nt, 2 * threads)        # more runs than threads: the binning work is unevenly spread
     # run p's triangles for thread g: lists[p, g, :counts[p, g]] (a run reaches a thread's list at
@@ -92,7 +94,7 @@ def rasterize_threaded(geometry, materials, tri_list, viewport, buf, marks, pool
     def draw(g):        # thread g: run 0's triangles, then run 1's, ...: the pass's order
         rpass = RasterPass(viewport, window, (threads, g), False, buf, no_frags)
         poly, rgba = new_polygon(), np.empty(4)
-        return sum(rasterize_rows(geometry, materials, lists[p, g, :counts[p, g]], rpass, marks, screen, poly,
-                                  rgba)[0] for p in range(len(runs)))
+        return sum(rasterize_rows(geometry, materials, lists[p, g, :counts[p, g]], rpass, marks, screen, clipped,
+                                  poly, rgba)[0] for p in range(len(runs)))
 
     return int(sum(pool.map(draw, range(threads)))), 0

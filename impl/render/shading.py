@@ -101,7 +101,7 @@ def pack_frame(scene, eye, forward) -> np.ndarray:
     return f
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def linear_ramp(d, d_min, d_max):
     """1 at d <= d_min, 0 at d >= d_max, linear between (15.4.7 attenuation)."""
     if d <= d_min:
@@ -111,13 +111,13 @@ def linear_ramp(d, d_min, d_max):
     return (d_max - d) / (d_max - d_min)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def fog_density(d, d_min, d_max):
     """Eq. 15.15: 0 at d <= d_min, 1 at d >= d_max, linear between."""
     return 1.0 - linear_ramp(d, d_min, d_max)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def angle_ramp(theta, hotspot, falloff):
     """1 at theta <= hotspot, 0 at theta >= falloff, linear in the angle between (radians)."""
     if theta <= hotspot:
@@ -127,14 +127,14 @@ def angle_ramp(theta, hotspot, falloff):
     return (falloff - theta) / (falloff - hotspot)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def spot_cone(cos_theta, hotspot, falloff):
     """Cone factor of a spot light: 1 inside the hotspot angle, 0 beyond the falloff angle,
     linear in the angle between (Mitsuba's spot emitter)."""
     return angle_ramp(math.acos(min(1.0, max(-1.0, cos_theta))), hotspot, falloff)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def spot_pyramid(ux, uy, uz, lights, j):
     """Pyramid factor of the rectangular spot ``lights[j]`` (15.4.2) for the unit vector u from
     the light to the point: with a, b, c = u's components on the light's x, y and z axes, the
@@ -148,7 +148,7 @@ def spot_pyramid(ux, uy, uz, lights, j):
                angle_ramp(math.atan2(abs(b), c), lights[j, L_HOTSPOT_Y], lights[j, L_FALLOFF_Y]))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def lighting(px, py, pz, nx, ny, nz, shininess, lights, frame, out_diff, out_spec):
     """v_diff and v_spec (eq. 15.17) at world point p with unit normal n; see the module doc."""
     for c in range(3):
@@ -201,7 +201,7 @@ def lighting(px, py, pz, nx, ny, nz, shininess, lights, frame, out_diff, out_spe
                 out_spec[c] += intensity * spec * lights[j, L_SPECULAR + c]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def fog_at(px, py, pz, frame):
     """Fog density f at world point p (0 when fog is off): radial |p - eye| or camera z."""
     mode = frame[F_FOG_MODE]
@@ -215,14 +215,13 @@ def fog_at(px, py, pz, frame):
     return fog_density(d, frame[F_FOG_MIN], frame[F_FOG_MAX])
 
 
-@njit(cache=True, error_model="numpy", nogil=True)
-def light_points(points, normals, shininess, lights, frame, mask, out_diff, out_spec, out_fog, k0=0, k1=-1):
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy", nogil=True)
+def light_points(points, normals, shininess, lights, frame, mask, out_diff, out_spec, out_fog, k0, k1, d, s):
     """v_diff, v_spec and fog density at many points (Gouraud vertices, flat-shaded centroids),
     point k with m_gls = ``shininess[k]`` (or ``shininess[0]`` for all when it holds one value);
     points with ``mask[k] == 0`` are skipped (an empty mask means all). Only the points
-    k0 <= k < k1 (k1 = -1: to the end)."""
-    d = np.empty(3)
-    s = np.empty(3)
+    k0 <= k < k1 (k1 = -1: to the end); ``d``, ``s``: scratch (3,) each (allocated by the
+    caller: np.empty in a kernel costs a compile of its own)."""
     use_mask = mask.shape[0] == points.shape[0]
     per_point = shininess.shape[0] > 1
     for k in range(k0, points.shape[0] if k1 < 0 else k1):
@@ -254,7 +253,8 @@ def shade_points(points, normals, shininess, lights, frame, mask=None, out=None,
             np.asarray(frame, dtype=np.float64), mask, *out)
     if pool is not None and worth_threads(threads, points=n):
         runs = 4 * threads
-        list(pool.map(lambda c: light_points(*args, c * n // runs, (c + 1) * n // runs), range(runs)))
+        list(pool.map(lambda c: light_points(*args, c * n // runs, (c + 1) * n // runs, np.empty(3), np.empty(3)),
+                      range(runs)))
     else:
-        light_points(*args)
+        light_points(*args, 0, -1, np.empty(3), np.empty(3))
     return out

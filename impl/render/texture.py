@@ -43,7 +43,7 @@ def pack_textures(textures) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate(chunks), np.asarray(info, dtype=np.int64)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def wrap_index(i, size, wrap):
     """Integer texel index i wrapped into [0, size): repeat, clamp or mirror."""
     if wrap == WRAP_REPEAT:
@@ -54,7 +54,7 @@ def wrap_index(i, size, wrap):
     return 2 * size - 1 - m if m >= size else m
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def sample_rgba(texels, info, tex, u, v, out):
     """Write the RGBA of texture ``tex`` at (u, v) into ``out`` (4,). Non-finite or absurdly
     large uv (beyond 1e12 texels) read as transparent black instead of overflowing."""
@@ -85,7 +85,7 @@ def sample_rgba(texels, info, tex, u, v, out):
         out[c] = (1.0 - ty) * top + ty * bottom
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def _sample_many(texels, info, uv, out):
     px = np.empty(4)
     for k in range(uv.shape[0]):

@@ -34,7 +34,8 @@ writeable = {name: np.array(getattr(obj, name)) for name in ("positions", "norma
              if getattr(obj, name) is not None}
 render(dataclasses.replace(scene, objects=(dataclasses.replace(obj, **writeable),)))   # writeable copies
 print(json.dumps({name: len(kernel.signatures) for name, kernel in (
-    ("rasterize", raster.rasterize), ("shade_fragments", fragment.shade_fragments),
+    ("rasterize_rows", raster.rasterize_rows), ("setup_vertices", raster.setup_vertices),
+    ("shade_range", fragment.shade_range),
     ("transform_vertices", placement.transform_vertices))}))
 """
 
@@ -44,7 +45,7 @@ def test_loaded_and_generated_meshes_share_one_specialisation_of_each_kernel():
     out = subprocess.run([sys.executable, "-c", PROGRAM], cwd=ROOT, env=env, capture_output=True, text=True,
                          timeout=600)
     assert out.returncode == 0, out.stderr[-2000:]
-    assert json.loads(out.stdout.strip().splitlines()[-1]) == {"rasterize": 1, "shade_fragments": 1,
+    assert json.loads(out.stdout.strip().splitlines()[-1]) == {"rasterize_rows": 1, "setup_vertices": 1, "shade_range": 1,
                                                               "transform_vertices": 1}
 
 
