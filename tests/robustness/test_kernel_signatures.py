@@ -49,6 +49,35 @@ def test_loaded_and_generated_meshes_share_one_specialisation_of_each_kernel():
                                                               "transform_vertices": 1}
 
 
+CLIPPER = """
+import json
+from impl.render import clip, clip_pass, render
+from impl.scene import load_scene
+
+def compiled():
+    return [len(k.signatures) for k in (clip_pass.clip_crossing, clip.clip_homogeneous, clip.clip_polygon_plane)]
+
+render(load_scene("tests/scenes/ch15_teapot_phong.toml"))     # inside the view volume: no clipping
+inside = compiled()
+render(load_scene("tests/scenes/ch15_clipping.toml"))         # triangles crossing the near plane
+clip.clip_to_view_volume([[0.0, 0.0, 0.5, 1.0], [2.0, 0.0, 0.5, 1.0], [0.0, 2.0, 0.5, 1.0]])
+print(json.dumps({"inside": inside, "crossing": compiled()}))
+"""
+
+
+def test_the_clipper_is_compiled_only_for_a_frame_that_needs_it_and_once(tmp_path):
+    """A scene inside the view volume compiles no clipper (:mod:`impl.render.clip_pass`); one with
+    triangles crossing a plane compiles it, in one specialisation shared with
+    ``clip_to_view_volume`` (not a ``Literal[int](3)`` one for the triangle's three corners).
+    An empty numba cache: a kernel loaded from the cache brings its callees' code along, and
+    they would not count."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT), NUMBA_CACHE_DIR=str(tmp_path))
+    out = subprocess.run([sys.executable, "-c", CLIPPER], cwd=ROOT, env=env, capture_output=True, text=True,
+                         timeout=600)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert json.loads(out.stdout.strip().splitlines()[-1]) == {"inside": [0, 0, 0], "crossing": [1, 1, 1]}
+
+
 def test_kernel_inputs_are_read_only_contiguous_views_of_the_fixed_dtype():
     column = np.arange(12.0).reshape(4, 3)[:, 1]            # strided, writeable
     frozen = kernel_input(column, np.float64)
