@@ -28,7 +28,7 @@ import numpy as np
 from numba import njit
 
 from impl.render.clip import outcode, trivially_rejected
-from impl.render.clip_pass import clipped_polygons
+from impl.render.crossing import clipped_polygons
 from impl.render.layout import (CULL_BACK, CULL_FRONT, MAX_CLIPPED_VERTICES, O_CULL, O_CUTOFF,
                                 O_HAS_UV, O_MIRRORED, O_OPACITY, O_TEX, DrawnMarks, Fragments,
                                 Geometry, Materials, SampleBuffers, Viewport)
@@ -148,7 +148,7 @@ def culled(area, cull):
     return (cull == CULL_BACK and area < 0.0) or (cull == CULL_FRONT and area > 0.0)
 
 
-# -- stage 2, clip: the screen polygon of one triangle (crossing ones: impl.render.clip_pass) ----
+# -- stage 2, clip: the screen polygon of one triangle (crossing ones: impl.render.crossing) ----
 @njit(cache=True, no_cfunc_wrapper=True, error_model="numpy", inline="always")
 def load_inside(tri, screen, poly):
     """A triangle inside the view volume: its projected vertices, unclipped. Returns 3."""
@@ -163,7 +163,7 @@ def load_inside(tri, screen, poly):
 @njit(cache=True, no_cfunc_wrapper=True, error_model="numpy", inline="always")
 def load_clipped(clipped, t, poly):
     """A triangle crossing the view volume's planes: its screen polygon, clipped and projected
-    before the scan (:mod:`impl.render.clip_pass`). Returns the vertex count, 0 when nothing is
+    before the scan (:mod:`impl.render.crossing`). Returns the vertex count, 0 when nothing is
     left or a vertex does not project to a finite point."""
     s = clipped.slot[t]
     n = clipped.count[s]
@@ -307,7 +307,7 @@ def new_polygon() -> Polygon:
 def rasterize_rows(geometry, materials, tri_list, rpass, marks, screen, clipped, poly, rgba):
     """The triangles ``tri_list`` in order, drawn into the sample rows of the pass's row group
     (see :func:`rasterize`); ``screen``: the vertex setup, ``clipped``: the polygons of the
-    triangles crossing a clip plane (:func:`impl.render.clip_pass.clipped_polygons`); a
+    triangles crossing a clip plane (:func:`impl.render.crossing.clipped_polygons`); a
     triangle is counted and marked by the group owning its first row (by group 0 when it was
     clipped); ``poly`` (a Polygon) and ``rgba`` (4,) are scratch.
     Returns (triangles counted, fragments). Compiled without reference counting (it allocates

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from impl.render.clip_pass import clipped_polygons
+from impl.render.crossing import clipped_polygons
 from impl.render.layout import O_CULL, Fragments
 from impl.render.raster import (ROW_BAND, RasterPass, culled, new_polygon, new_screen_vertices,
                                 rasterize_rows, sample_rows, sample_window, setup_vertices,

@@ -51,11 +51,11 @@ def test_loaded_and_generated_meshes_share_one_specialisation_of_each_kernel():
 
 CLIPPER = """
 import json
-from impl.render import clip, clip_pass, render
+from impl.render import clip, crossing, render
 from impl.scene import load_scene
 
 def compiled():
-    return [len(k.signatures) for k in (clip_pass.clip_crossing, clip.clip_homogeneous, clip.clip_polygon_plane)]
+    return [len(k.signatures) for k in (crossing.clip_crossing, clip.clip_homogeneous, clip.clip_polygon_plane)]
 
 render(load_scene("tests/scenes/ch15_teapot_phong.toml"))     # inside the view volume: no clipping
 inside = compiled()
@@ -66,7 +66,7 @@ print(json.dumps({"inside": inside, "crossing": compiled()}))
 
 
 def test_the_clipper_is_compiled_only_for_a_frame_that_needs_it_and_once(tmp_path):
-    """A scene inside the view volume compiles no clipper (:mod:`impl.render.clip_pass`); one with
+    """A scene inside the view volume compiles no clipper (:mod:`impl.render.crossing`); one with
     triangles crossing a plane compiles it, in one specialisation shared with
     ``clip_to_view_volume`` (not a ``Literal[int](3)`` one for the triangle's three corners).
     An empty numba cache: a kernel loaded from the cache brings its callees' code along, and
