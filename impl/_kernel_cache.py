@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import pickle
 import os
 from pathlib import Path
 
@@ -89,8 +90,25 @@ class PackageUserWideLocator(_PackageStampMixin, _numba_class("UserWideCacheLoca
 LOCATORS = (PackageUserProvidedLocator, PackageInTreeLocator, PackageUserWideLocator)
 
 
+def _stale_when_unreadable(load_index):
+    """numba's index loader, with an index that no longer unpickles read as stale (an empty
+    index: every kernel recompiles once and the index is rewritten), as numba reads an index of
+    another source stamp. numba unpickles the stamp together with the kernel signatures, and a
+    signature names the classes of its named-tuple arguments: after a module defining one was
+    renamed or removed (a ``git pull``), a kept cache folder raised ModuleNotFoundError."""
+    @functools.wraps(load_index)
+    def load(self):
+        try:
+            return load_index(self)
+        except (ImportError, AttributeError, EOFError, pickle.UnpicklingError):
+            return {}
+    load.stale_when_unreadable = True
+    return load
+
+
 def install() -> None:
-    """Put the package-stamped locators first in numba's list (idempotent).
+    """Put the package-stamped locators first in numba's list, and make an unreadable cache
+    index stale instead of an error (idempotent).
 
     Must run before any ``cache=True`` kernel of the package is decorated: numba picks a
     function's locator when the decorator enables caching. ``impl/__init__.py`` calls it.
@@ -98,6 +116,9 @@ def install() -> None:
     classes = _numba_class("CacheImpl")._locator_classes
     missing = [cls for cls in LOCATORS if cls not in classes]
     classes[:0] = missing
+    index_file = _numba_class("IndexDataCacheFile")
+    if not getattr(index_file._load_index, "stale_when_unreadable", False):
+        index_file._load_index = _stale_when_unreadable(index_file._load_index)
 
 
 def kernel_input(array, dtype=np.float64) -> np.ndarray:

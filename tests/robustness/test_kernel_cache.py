@@ -92,3 +92,43 @@ def test_locators_only_claim_the_package(tmp_path):
     exec(compile(outside.read_text(), str(outside), "exec"), ns)
     for cls in _kernel_cache.LOCATORS:
         assert cls.from_function(ns["f"], str(outside)) is None
+
+
+PAIR_KERNEL = """
+import numba
+from impl.{module} import Pair
+
+@numba.njit(cache=True)
+def probe(pair):
+    return pair.a + pair.b
+"""
+
+PAIR_RUN = """
+from impl._probe_kernel import Pair, probe
+print(probe(Pair(2, 3)), probe.stats.cache_hits.get(probe.signatures[0], 0))
+"""
+
+
+def test_a_cache_naming_a_removed_module_is_stale_not_an_error(tmp_path):
+    """A kept cache folder whose index names a class of a module that is gone (renamed by a
+    ``git pull``) recompiles instead of raising ModuleNotFoundError."""
+    package = _copy_package(tmp_path)
+    pair = "from typing import NamedTuple\n\n\nclass Pair(NamedTuple):\n    a: int\n    b: int\n"
+    (package / "_probe_pair.py").write_text(pair)
+    (package / "_probe_kernel.py").write_text(PAIR_KERNEL.format(module="_probe_pair"))
+    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "NUMBA_DISABLE_JIT")}
+    env.update(PYTHONPATH=str(tmp_path), NUMBA_CACHE_DIR=str(tmp_path / "cache"))
+
+    def run():
+        out = subprocess.run([sys.executable, "-B", "-c", PAIR_RUN], env=env, cwd=tmp_path, capture_output=True,
+                             text=True, timeout=300)
+        assert out.returncode == 0, out.stderr[-2000:]
+        return out.stdout.split()
+
+    assert run() == ["5", "0"]
+    assert run() == ["5", "1"]                       # cached
+    (package / "_probe_pair.py").rename(package / "_probe_pairs.py")
+    (package / "_probe_kernel.py").write_text(PAIR_KERNEL.format(module="_probe_pairs"))
+    assert run() == ["5", "0"]                       # recompiled, no ModuleNotFoundError
+    assert run() == ["5", "1"]
+
