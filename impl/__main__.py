@@ -6,12 +6,12 @@ exit with status 2 and one line on stderr naming the problem and the fix. The im
 atomically (:mod:`impl.atomic`): a failed write (e.g. a full disk) exits 2 and leaves no partial
 file and any previous file at that path intact; Ctrl-C exits 130 with one line.
 
-Run as a process (``python -m impl``), the command freezes the garbage collector's view of the
-heap once its modules are imported (:func:`gc.freeze`): those objects live until the process
-exits, so the cyclic collector need not scan them again, neither while numba builds its typing
-registries on the first kernel call nor at exit (about 0.2 s of a 1 s warm run; issue 14
-section 2). Objects made later (the scene, the frame, OpenImageIO's) are collected as usual.
-Called in-process (``main(argv)``), it leaves the caller's collector alone.
+Run as a process (``python -m impl``), the command imports its modules with the garbage
+collector paused and then freezes them (:func:`gc.freeze`): those objects live until the process
+exits, so the cyclic collector need not scan them, neither while they are imported, nor while
+numba builds its typing registries on the first kernel call, nor at exit (about 0.2 s of a 1 s
+warm run; issue 14 section 2). Objects made later (the scene, the frame, OpenImageIO's) are
+collected as usual. Called in-process (``main(argv)``), it leaves the caller's collector alone.
 """
 from __future__ import annotations
 
@@ -52,36 +52,40 @@ def _fail(message: str) -> int:
 
 def main(argv=None, *, own_process: bool = False) -> int:
     """The command; ``own_process``: this process runs only the command (``python -m impl``),
-    so the imported modules may be frozen out of the garbage collector (see the module doc)."""
+    so its modules may be frozen out of the garbage collector (see the module doc)."""
+    if own_process:
+        _import_frozen()
     args = _parser().parse_args(argv)
-    freeze = _freeze_imports if own_process else _keep_collector
     try:
-        return _render(args, freeze)
+        return _render(args)
     except KeyboardInterrupt:
         print(f"interrupted; {args.output} was not written (any previous file there is unchanged)",
               file=sys.stderr)
         return 130
 
 
-def _freeze_imports() -> None:
-    """``gc.freeze()`` the first time only: a process that runs the command several times (runpy,
-    as the robustness tests' batches do) must not freeze what an earlier run left to collect."""
-    if not gc.get_freeze_count():
+def _import_frozen() -> None:
+    """Import the modules :func:`_render` uses with the collector paused, then ``gc.freeze()``
+    them; only while nothing is frozen yet, so that a process that runs the command several
+    times (runpy, as the robustness tests' batches do) never freezes what a run left to collect."""
+    if gc.get_freeze_count():
+        return
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        import impl.optional, impl.render, impl.scene, impl.scene.limits, impl.visibility.driver  # noqa: F401
+    finally:
         gc.freeze()
+        if enabled:
+            gc.enable()
 
 
-def _keep_collector() -> None:
-    """In-process callers keep their garbage collector as it is."""
-
-
-def _render(args, freeze) -> int:
+def _render(args) -> int:
     from impl.optional import MissingDependency
     from impl.render import write_image
     from impl.visibility.driver import render_scene
     from impl.scene import load_scene
     from impl.scene.limits import MAX_SSAA
-
-    freeze()
 
     if args.output.suffix.lower() not in (".png", ".exr"):
         return _fail(f"output {str(args.output)!r}: expected a file ending in .png or .exr; "
