@@ -83,16 +83,14 @@ def place_objects(objects) -> Placements:
                       np.ascontiguousarray(rot * factor[:, :, None]), ~similarity, mirrored)
 
 
-@njit(cache=True, error_model="numpy", nogil=True)
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy", nogil=True)
 def transform_vertices(positions, normals, vert_start, linear, translation, normal_matrix, renormalise,
-                       view_clip, out_world, out_normals, out_clip, v_lo, v_hi):
+                       view_clip, out_world, out_normals, out_clip, v_lo, v_hi, m, nm, t):
     """One pass over the vertices v_lo <= v < v_hi of many objects (object o owns the vertices
     ``vert_start[o]:vert_start[o + 1]``): ``world = p @ linear[o] + translation[o]``,
     ``clip = [world 1] @ view_clip``, ``n_world = n @ normal_matrix[o]`` (renormalised where
-    asked; zero normals stay zero)."""
-    m = np.empty((3, 3))
-    nm = np.empty((3, 3))
-    t = np.empty(3)
+    asked; zero normals stay zero). ``m``, ``nm`` (3, 3) and ``t`` (3,): scratch (allocated by the
+    caller: np.empty in a kernel costs compiles of its own)."""
     for o in range(vert_start.shape[0] - 1):
         if vert_start[o + 1] <= v_lo or vert_start[o] >= v_hi:
             continue
@@ -122,6 +120,10 @@ def transform_vertices(positions, normals, vert_start, linear, translation, norm
             out_normals[v, 0], out_normals[v, 1], out_normals[v, 2] = nx, ny, nz
 
 
+def _scratch():
+    return np.empty((3, 3)), np.empty((3, 3)), np.empty(3)
+
+
 def transform_objects(positions, normals, counts, placements: Placements, view_clip=None, pool=None, threads=1):
     """(world (V,3), world normals (V,3), clip (V,4)) of the concatenated model-space vertices of
     several objects (``counts[o]`` consecutive vertices per object of ``placements``); clip
@@ -138,9 +140,9 @@ def transform_objects(positions, normals, counts, placements: Placements, view_c
             kernel_input(np.eye(4) if view_clip is None else view_clip, np.float64), world, out_normals, clip)
     n = len(positions)
     if pool is None or threads < 2:
-        transform_vertices(*args, 0, n)
+        transform_vertices(*args, 0, n, *_scratch())
     else:
-        list(pool.map(lambda p: transform_vertices(*args, p * n // threads, (p + 1) * n // threads),
+        list(pool.map(lambda p: transform_vertices(*args, p * n // threads, (p + 1) * n // threads, *_scratch()),
                       range(threads)))
     return world, out_normals, clip
 

@@ -177,8 +177,8 @@ def load_clipped(clipped, t, poly):
 @njit(cache=True, no_cfunc_wrapper=True, error_model="numpy")
 def sample_rows(y0, y1, y2, window):
     """The sample rows [lo, hi] whose centres a screen triangle's y extent can cover."""
-    lo = max(window[1], int(math.ceil(min(y0, y1, y2) - 0.5)))
-    hi = min(window[3] - 1, int(math.floor(max(y0, y1, y2) - 0.5)))
+    lo = max(window[1], math.ceil(min(y0, y1, y2) - 0.5))     # int64, as in Python
+    hi = min(window[3] - 1, math.floor(max(y0, y1, y2) - 0.5))
     return lo, hi
 
 
@@ -216,8 +216,8 @@ def scan_triangle(tri, poly, i0, i1, i2, r1, r2, rpass, geometry, materials, nfr
     tl0 = is_top_left(x1, y1, x2, y2)
     tl1 = is_top_left(x2, y2, x0, y0)
     tl2 = is_top_left(x0, y0, x1, y1)
-    px_lo = max(window[0], int(math.ceil(min(x0, x1, x2) - 0.5)))
-    px_hi = min(window[2] - 1, int(math.floor(max(x0, x1, x2) - 0.5)))
+    px_lo = max(window[0], math.ceil(min(x0, x1, x2) - 0.5))
+    px_hi = min(window[2] - 1, math.floor(max(x0, x1, x2) - 0.5))
     py_lo, py_hi = sample_rows(y0, y1, y2, window)
     for py in range(py_lo, py_hi + 1):
         if not own_row(py, rpass.rows):

@@ -27,7 +27,7 @@ from impl.render.raster import (ROW_BAND, RasterPass, culled, new_polygon, new_s
 __all__ = ["bin_triangles", "rasterize_threaded"]
 
 
-@njit(cache=True, error_model="numpy", nogil=True, _nrt=False)
+@njit(cache=True, no_cfunc_wrapper=True, error_model="numpy", nogil=True, _nrt=False)
 def bin_triangles(tris, tri_obj, obj_int, tri_list, every, cull, screen, window, threads, k0, k1, lists, counts):
     """Append each triangle of ``tri_list[k0:k1]`` (of triangles k0..k1 - 1 when ``every``: the
     list is every triangle in order, and is not read), in order, to ``lists[g]`` (``counts[g]`` =

@@ -66,19 +66,19 @@ def sample_rgba(texels, info, tex, u, v, out):
             out[c] = 0.0
         return
     if filt == FILTER_NEAREST:
-        i = wrap_index(np.int64(math.floor(x)), w, wrap)
-        j = wrap_index(np.int64(math.floor(y)), h, wrap)
+        i = wrap_index(math.floor(x), w, wrap)
+        j = wrap_index(math.floor(y), h, wrap)
         for c in range(4):
             out[c] = texels[off + j * w + i, c]
         return
     x -= 0.5
     y -= 0.5
-    fx, fy = math.floor(x), math.floor(y)
+    fx, fy = math.floor(x), math.floor(y)     # int64, as in Python
     tx, ty = x - fx, y - fy
-    i0 = wrap_index(np.int64(fx), w, wrap)
-    i1 = wrap_index(np.int64(fx) + 1, w, wrap)
-    j0 = wrap_index(np.int64(fy), h, wrap)
-    j1 = wrap_index(np.int64(fy) + 1, h, wrap)
+    i0 = wrap_index(fx, w, wrap)
+    i1 = wrap_index(fx + 1, w, wrap)
+    j0 = wrap_index(fy, h, wrap)
+    j1 = wrap_index(fy + 1, h, wrap)
     for c in range(4):
         top = (1.0 - tx) * texels[off + j0 * w + i0, c] + tx * texels[off + j0 * w + i1, c]
         bottom = (1.0 - tx) * texels[off + j1 * w + i0, c] + tx * texels[off + j1 * w + i1, c]
