@@ -21,7 +21,10 @@ Each figure is the median over rounds of the per-round median over frames. A sec
 critical path column takes the fastest frame of all rounds on each side (the one-thread CPU time
 and the critical path, each a minimum): contention from other processes only ever adds CPU time
 (cache and memory misses), so on a loaded machine the minima are the steadier estimate; the
-median column is kept as before. Writes tests/benchmarks/results/threads.md.
+median column is kept as before. A third takes the median, over all frames, of the ratio of
+one frame's one-thread CPU time to the critical path of the same frame rendered right after it
+(load drifts between the blocks of frames, hardly between two consecutive frames). Writes
+tests/benchmarks/results/threads.md.
 """
 from __future__ import annotations
 
@@ -95,9 +98,9 @@ def wall(fn, threads, frames):
     return statistics.median(times)
 
 
-def critical_path(fn, threads, frames):
+def critical_path(fn, threads, frames, first=1):
     """(median CPU time of the N-thread frames, median critical path, fastest critical path), on
-    a RecordingPool."""
+    a RecordingPool; frames first, first + 1, ..."""
     pool = RecordingPool(threads)
     real = pipeline.executor, frame_mod.executor
     pipeline.executor = frame_mod.executor = lambda n: pool
@@ -106,7 +109,7 @@ def critical_path(fn, threads, frames):
         for k in range(frames):
             pool.saved = 0.0
             start = time.thread_time()
-            fn(threads, k + 1)
+            fn(threads, first + k)
             cpu.append(time.thread_time() - start)
             path.append(cpu[-1] - pool.saved)
     finally:
@@ -114,14 +117,25 @@ def critical_path(fn, threads, frames):
     return statistics.median(cpu), statistics.median(path), min(path)
 
 
-def one_thread_cpu(fn, frames):
-    """(median, fastest) CPU time of the one-thread frames."""
+def one_thread_cpu(fn, frames, first=1):
+    """(median, fastest) CPU time of the one-thread frames first, first + 1, ..."""
     times = []
     for k in range(frames):
         start = time.thread_time()
-        fn(1, k + 1)
+        fn(1, first + k)
         times.append(time.thread_time() - start)
     return statistics.median(times), min(times)
+
+
+def paired_ratios(fn, threads, frames):
+    """One-thread CPU time over the critical path of the same frame, rendered one right after
+    the other (``frames`` pairs): the machine's load drifts between the blocks of frames the
+    other columns time, hardly between two consecutive frames."""
+    ratios = []
+    for k in range(frames):
+        one = one_thread_cpu(fn, 1, first=k + 1)[0]
+        ratios.append(one / critical_path(fn, threads, 1, first=k + 1)[1])
+    return ratios
 
 
 def main(argv=None) -> int:
@@ -141,7 +155,7 @@ def main(argv=None) -> int:
         for name, fn in todo:
             frames = args.frames if "sphere" in name else 4 * args.frames
             r = rows.setdefault(name, {"w1": [], "wn": [], "c1": [], "c1_min": [], "cn": [], "path": [],
-                                       "path_min": []})
+                                       "path_min": [], "pairs": []})
             r["w1"].append(wall(fn, 1, frames))
             r["wn"].append(wall(fn, n, frames))
             c1, c1_min = one_thread_cpu(fn, frames)
@@ -151,6 +165,7 @@ def main(argv=None) -> int:
             r["cn"].append(cpu)
             r["path"].append(path)
             r["path_min"].append(path_min)
+            r["pairs"] += paired_ratios(fn, n, frames)
     load.append(os.getloadavg()[0])
     med = statistics.median
     lines = ["# Both cores (`tests/benchmarks/bench_threads.py`)", "",
@@ -158,13 +173,14 @@ def main(argv=None) -> int:
              f"{platform.python_version()}; median over {args.rounds} rounds of the median over {args.frames} "
              f"frames (x4 for the fixtures); 1-minute load average {load[0]:.1f} before, {load[1]:.1f} after.", "",
              f"| frame | 1 thread (ms) | {n} threads (ms) | wall speed-up | CPU critical path speed-up | "
-             f"same, fastest frames | 1 thread CPU (ms) | critical path (ms) | work {n} threads / 1 |",
-             "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             f"same, fastest frames | same, paired frames | 1 thread CPU (ms) | critical path (ms) | "
+             f"work {n} threads / 1 |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for name, r in rows.items():
         lines.append(f"| {name} | {1e3 * med(r['w1']):.1f} | {1e3 * med(r['wn']):.1f} | "
                      f"{med(a / c for a, c in zip(r['w1'], r['wn'])):.2f} | "
                      f"{med(a / c for a, c in zip(r['c1'], r['path'])):.2f} | "
-                     f"{min(r['c1_min']) / min(r['path_min']):.2f} | {1e3 * med(r['c1']):.1f} | "
+                     f"{min(r['c1_min']) / min(r['path_min']):.2f} | {med(r['pairs']):.2f} | "
+                     f"{1e3 * med(r['c1']):.1f} | "
                      f"{1e3 * med(r['path']):.1f} | {med(c / a for a, c in zip(r['c1'], r['cn'])):.2f} |")
     lines.append("")
     text = "\n".join(lines)
