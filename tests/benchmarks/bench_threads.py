@@ -17,6 +17,9 @@ and ``threads=N`` alternately and reports two speed-ups, 1 thread / N threads:
   with the machine's load, so this figure is comparable between runs; "work" is the N-thread
   frame's total CPU over the one-thread frame's (what splitting the work adds).
 
+``--steps`` adds, for the sphere frames, each parallel step's thread CPU (work and critical
+path, named by the function that maps it onto the pool) and the serial rest.
+
 Each figure is the median over rounds of the per-round median over frames. A second CPU
 critical path column takes the fastest frame of all rounds on each side (the one-thread CPU time
 and the critical path, each a minimum): contention from other processes only ever adds CPU time
@@ -60,6 +63,7 @@ class RecordingPool:
 
     def __init__(self, threads):
         self.threads, self.saved = threads, 0.0
+        self.steps = {}         # "module.py:function, line" of the caller -> [work, critical path] (s)
 
     def map(self, fn, items):
         times, out = [], []
@@ -71,6 +75,11 @@ class RecordingPool:
         for t in times:
             workers[workers.index(min(workers))] += t
         self.saved += sum(times) - max(workers)
+        caller = sys._getframe(1)
+        step = self.steps.setdefault(f"{Path(caller.f_code.co_filename).name}:{caller.f_code.co_name}, line "
+                                     f"{caller.f_lineno}", [0.0, 0.0])
+        step[0] += sum(times)
+        step[1] += max(workers)
         return out
 
 
@@ -127,6 +136,28 @@ def one_thread_cpu(fn, frames, first=1):
     return statistics.median(times), min(times)
 
 
+def steps(fn, threads, frames):
+    """{step: (work, critical path)} and (work, critical path) of the rest (serial), in seconds, of
+    the N-thread frames on a RecordingPool, each the minimum over the frames."""
+    pool = RecordingPool(threads)
+    real = pipeline.executor, frame_mod.executor
+    pipeline.executor = frame_mod.executor = lambda n: pool
+    per_step, serial = {}, []
+    try:
+        for k in range(frames):
+            pool.steps = {}
+            start = time.thread_time()
+            fn(threads, k + 1)
+            serial.append(time.thread_time() - start - sum(w for w, _ in pool.steps.values()))
+            for name, (work, path) in pool.steps.items():
+                per_step.setdefault(name, []).append((work, path))
+    finally:
+        pipeline.executor, frame_mod.executor = real
+    out = {name: (min(w for w, _ in v), min(p for _, p in v)) for name, v in per_step.items()}
+    out["serial (outside the pool)"] = (min(serial), min(serial))
+    return out
+
+
 def paired_ratios(fn, threads, frames):
     """One-thread CPU time over the critical path of the same frame, rendered one right after
     the other (``frames`` pairs): the machine's load drifts between the blocks of frames the
@@ -143,6 +174,8 @@ def main(argv=None) -> int:
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--frames", type=int, default=5)
+    parser.add_argument("--steps", action="store_true",
+                        help="also: each parallel step's thread CPU (work, critical path) for the sphere frames")
     args = parser.parse_args(argv)
     n = args.threads
     load = [os.getloadavg()[0]]
@@ -153,7 +186,7 @@ def main(argv=None) -> int:
         critical_path(fn, n, 1)
     for _ in range(args.rounds):
         for name, fn in todo:
-            frames = args.frames if "sphere" in name else 4 * args.frames
+            frames = args.frames if name.startswith("sphere") else 4 * args.frames
             r = rows.setdefault(name, {"w1": [], "wn": [], "c1": [], "c1_min": [], "cn": [], "path": [],
                                        "path_min": [], "pairs": []})
             r["w1"].append(wall(fn, 1, frames))
@@ -183,6 +216,16 @@ def main(argv=None) -> int:
                      f"{1e3 * med(r['c1']):.1f} | "
                      f"{1e3 * med(r['path']):.1f} | {med(c / a for a, c in zip(r['c1'], r['cn'])):.2f} |")
     lines.append("")
+    if args.steps:
+        for name, fn in todo:
+            if not name.startswith("sphere"):
+                continue
+            lines += [f"{name}, {n} threads, thread CPU per step (ms; minimum over {4 * args.frames} frames; "
+                      f"critical path = the busiest of {n} workers):", "",
+                      "| step (pool.map caller) | work | critical path |", "|---|---:|---:|"]
+            lines += [f"| {step} | {1e3 * w:.1f} | {1e3 * p:.1f} |"
+                      for step, (w, p) in steps(fn, n, 4 * args.frames).items()]
+            lines.append("")
     text = "\n".join(lines)
     out = ROOT / "tests" / "benchmarks" / "results" / "threads.md"
     tmp = out.with_suffix(".md.tmp")
