@@ -3,12 +3,13 @@ the environment variable ``IMPL_THREADS``, else 1 (one thread: the single-thread
 
 With N > 1 the opaque rasterisation splits the sample rows into interleaved bands drawn by N
 threads, each drawing only the triangles binned to its bands (:mod:`impl.render.row_bands`),
-and the vertex transform, the buffer clearing, the dense shading and the vertex lighting split
-their vertices, rows, samples and points into runs; every sample and point is computed by the
-same code from the same inputs, so the image and the G-buffer are bit-identical to the
-single-threaded ones. Small frames stay on one thread
-(below ``PARALLEL_MIN_*``, handing work to threads costs more than it saves). The threads are
-Python threads of one shared pool running numba kernels compiled with ``nogil=True``.
+and the frame packing, the vertex transform, the buffer clearing, the dense shading and the
+vertex lighting split their triangles, vertices, rows, samples and points into runs; every
+sample and point is computed by the same code from the same inputs, so the image and the
+G-buffer are bit-identical to the single-threaded ones. Small frames stay on one thread (below
+``PARALLEL_MIN_*``, handing work to threads costs more than it saves). The threads are Python
+threads of one shared pool running numba kernels compiled with ``nogil=True`` (and numpy,
+which releases the GIL in its loops).
 """
 from __future__ import annotations
 
