@@ -117,7 +117,8 @@ def render(scene):
     if scene.name == "c" and (root / "HANG").exists():
         (root / "hanging").write_text("1")
         import time
-        time.sleep(120)
+        for _ in range(1200):       # short sleeps: Ctrl-C lands within 0.1 s whichever thread
+            time.sleep(0.1)         # the kernel hands the signal to (one long sleep waits it out)
     return _plain_render(scene)
 '''
 
