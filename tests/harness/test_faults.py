@@ -117,8 +117,7 @@ def render(scene):
     if scene.name == "c" and (root / "HANG").exists():
         (root / "hanging").write_text("1")
         import time
-        for _ in range(1200):       # short sleeps: Ctrl-C lands within 0.1 s whichever thread
-            time.sleep(0.1)         # the kernel hands the signal to (one long sleep waits it out)
+        time.sleep(120)
     return _plain_render(scene)
 '''
 
@@ -138,8 +137,11 @@ def test_ctrl_c_keeps_the_previous_report_and_marks_the_partial_one(project):
     assert len(results(pytester)["comparisons"]) == 8
 
     (pytester.path / "HANG").write_text("1")
+    # SIGINT as a terminal delivers it: a suite started in the background (``cmd &`` without job
+    # control, nohup) hands SIG_IGN down to its children, and Python keeps an ignored SIGINT
     child = subprocess.Popen(cmd, cwd=pytester.path, env=env, stdout=subprocess.PIPE,
-                             stderr=subprocess.STDOUT, text=True)
+                             stderr=subprocess.STDOUT, text=True,
+                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 120
     while not (pytester.path / "hanging").exists():
         assert child.poll() is None and time.monotonic() < deadline, child.stdout.read()
