@@ -26,17 +26,21 @@ and the critical path, each a minimum): contention from other processes only eve
 (cache and memory misses), so on a loaded machine the minima are the steadier estimate; the
 median column is kept as before. A third takes the median, over all frames, of the ratio of
 one frame's one-thread CPU time to the critical path of the same frame rendered right after it
-(load drifts between the blocks of frames, hardly between two consecutive frames). Writes
-tests/benchmarks/results/threads.md.
+(load drifts between the blocks of frames, hardly between two consecutive frames). The
+machine's own ceiling is measured in the same run: the wall speed-up of N copies of a
+compute-bound ``nogil`` loop on N threads over the same copies one after another (what perfectly
+parallel code gets from these cores). Writes tests/benchmarks/results/threads.md.
 """
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import platform
 import statistics
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -44,6 +48,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 import bench_render as b  # noqa: E402
+import numba  # noqa: E402
 
 import impl.render.frame as frame_mod  # noqa: E402
 import impl.render.pipeline as pipeline  # noqa: E402
@@ -169,6 +174,31 @@ def paired_ratios(fn, threads, frames):
     return ratios
 
 
+@numba.njit(nogil=True)
+def _spin(n):
+    s = 0.0
+    for i in range(n):
+        s += math.sqrt(i * 0.5)
+    return s
+
+
+def ceiling(n, repeats=5, iterations=30_000_000):
+    """Median wall speed-up of ``n`` copies of :func:`_spin` on ``n`` threads over the same
+    copies run one after another: the machine's bound for any ``n``-thread frame."""
+    _spin(10)
+    ratios = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(n):
+            _spin(iterations)
+        serial = time.perf_counter() - start
+        with ThreadPoolExecutor(n) as pool:
+            start = time.perf_counter()
+            list(pool.map(_spin, [iterations] * n))
+            ratios.append(serial / (time.perf_counter() - start))
+    return statistics.median(ratios)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--threads", type=int, default=2)
@@ -199,6 +229,7 @@ def main(argv=None) -> int:
             r["path"].append(path)
             r["path_min"].append(path_min)
             r["pairs"] += paired_ratios(fn, n, frames)
+    bound = ceiling(n)
     load.append(os.getloadavg()[0])
     med = statistics.median
     lines = ["# Both cores (`tests/benchmarks/bench_threads.py`)", "",
@@ -215,7 +246,8 @@ def main(argv=None) -> int:
                      f"{min(r['c1_min']) / min(r['path_min']):.2f} | {med(r['pairs']):.2f} | "
                      f"{1e3 * med(r['c1']):.1f} | "
                      f"{1e3 * med(r['path']):.1f} | {med(c / a for a, c in zip(r['c1'], r['cn'])):.2f} |")
-    lines.append("")
+    lines += ["", f"Machine ceiling: {n} copies of a compute-bound nogil loop on {n} threads run "
+              f"{bound:.2f}x faster (wall) than one after another.", ""]
     if args.steps:
         for name, fn in todo:
             if not name.startswith("sphere"):
