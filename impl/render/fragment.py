@@ -26,6 +26,7 @@ from impl.render.layout import (BLEND_ADD, BLEND_ALPHA, BLEND_SUBTRACT, F_BACKGR
 from impl.render.pattern import pattern_rgb
 from impl.render.shading import fog_at, lighting
 from impl.render.texture import sample_rgba
+from impl.render.threads import runs
 
 __all__ = ["FLAT", "GOURAUD", "PHONG", "SHADING_MODES", "shade_fragments", "shade_samples_threaded"]
 
@@ -190,7 +191,6 @@ def shade_samples_threaded(frags, target, geometry, materials, lit, pool, thread
     """:func:`shade_fragments` of a dense, non-blending pass split into runs of samples shaded
     by ``threads`` threads of ``pool``; every sample is shaded by the same code from the same
     inputs, so the result is bit-identical to the single-threaded pass."""
-    n, runs = frags.tri.shape[0], 4 * threads
-    parts = [(c * n // runs, (c + 1) * n // runs) for c in range(runs)]
+    parts = runs(frags.tri.shape[0], 4 * threads)
     list(pool.map(lambda p: shade_range(p[0], p[1], frags, target, geometry, materials, lit, _scratch()),
                   parts))

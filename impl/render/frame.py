@@ -26,7 +26,7 @@ from impl.render.layout import (BLEND_MODES, CULL_MODES, O_BLEND, O_CULL, O_CUTO
 from impl.render.pattern import BARYCENTRIC_COLOURS, barycentric_affine
 from impl.render.texture import pack_textures
 from impl.render.placement import Placements, place_objects, transform_objects
-from impl.render.threads import executor, worth_threads
+from impl.render.threads import executor, runs, worth_threads
 
 __all__ = ["Frame", "pack_frame_geometry", "scene_placements"]
 
@@ -151,8 +151,7 @@ def _pack_triangles(objs, idx, n_vert, n_tri, v_start, tri_offset, mirrored, lay
     else:                                      # each object's extremes over the runs it spans
         lo, hi = np.zeros(n_obj, np.int64), np.zeros(n_obj, np.int64)
         lo[full], hi[full] = np.iinfo(np.int64).max, np.iinfo(np.int64).min
-        for objs_in, run_lo, run_hi in pool.map(lambda p: pack(p * nt // threads, (p + 1) * nt // threads),
-                                                range(threads)):
+        for objs_in, run_lo, run_hi in pool.map(lambda r: pack(*r), runs(nt, threads)):
             np.minimum.at(lo, objs_in, run_lo)
             np.maximum.at(hi, objs_in, run_hi)
         lo, hi = lo[full], hi[full]

@@ -22,7 +22,7 @@ from impl.render.layout import (FLAT, GOURAUD, O_SHADING, O_SHININESS, Fragments
 from impl.render.raster import rasterize
 from impl.render.row_bands import rasterize_threaded
 from impl.render.shading import pack_frame, pack_lights, shade_points
-from impl.render.threads import executor, resolve_threads, worth_threads
+from impl.render.threads import executor, resolve_threads, runs, worth_threads
 from impl.scene.limits import MAX_SAMPLES, MAX_SSAA
 from impl.scene.results import GBUFFER_CHANNELS
 
@@ -55,11 +55,10 @@ def _sample_buffers(height, width, threads=1) -> SampleBuffers:
                              np.zeros((height, width)), np.zeros((height, width)))
     depth, tri = np.empty((height, width)), np.empty((height, width), np.int32)
 
-    def clear(g):
-        rows = slice(g * height // threads, (g + 1) * height // threads)
-        depth[rows], tri[rows] = np.inf, -1
+    def clear(rows):
+        depth[rows[0]:rows[1]], tri[rows[0]:rows[1]] = np.inf, -1
 
-    list(executor(threads).map(clear, range(threads)))
+    list(executor(threads).map(clear, runs(height, threads)))
     # the barycentrics are read only where a triangle was drawn (and written there with it)
     return SampleBuffers(depth, tri, np.empty((height, width)), np.empty((height, width)))
 

@@ -15,6 +15,7 @@ from numba import njit
 from impl._kernel_cache import kernel_input
 from impl.math.euler import object_to_inertial_matrix
 from impl.math.quaternion import to_matrix
+from impl.render.threads import runs
 
 
 def object_rotations(objects) -> np.ndarray:
@@ -142,8 +143,7 @@ def transform_objects(positions, normals, counts, placements: Placements, view_c
     if pool is None or threads < 2:
         transform_vertices(*args, 0, n, *_scratch())
     else:
-        list(pool.map(lambda p: transform_vertices(*args, p * n // threads, (p + 1) * n // threads, *_scratch()),
-                      range(threads)))
+        list(pool.map(lambda r: transform_vertices(*args, r[0], r[1], *_scratch()), runs(n, threads)))
     return world, out_normals, clip
 
 

@@ -23,6 +23,7 @@ from impl.render.layout import O_CULL, Fragments
 from impl.render.raster import (ROW_BAND, RasterPass, culled, new_polygon, new_screen_vertices,
                                 rasterize_rows, sample_rows, sample_window, setup_vertices,
                                 signed_area, trivially_rejected)
+from impl.render.threads import runs
 
 __all__ = ["bin_triangles", "rasterize_threaded"]
 
@@ -64,10 +65,6 @@ def bin_triangles(tris, tri_obj, obj_int, tri_list, every, cull, screen, window,
                 g = g + 1 if g + 1 < threads else 0
 
 
-def _runs(n, parts):
-    return [(p * n // parts, (p + 1) * n // parts) for p in range(parts)]
-
-
 def rasterize_threaded(geometry, materials, tri_list, viewport, buf, marks, pool, threads, every=False):
     """:func:`impl.render.raster.rasterize` of an opaque pass (``emit`` False) by ``threads``
     threads of ``pool`` running the GIL-free kernels; same buffers, marks and count. ``every``:
@@ -76,25 +73,25 @@ def rasterize_threaded(geometry, materials, tri_list, viewport, buf, marks, pool
     nv, nt = geometry.clip.shape[0], tri_list.shape[0]
     screen = new_screen_vertices(nv)
     outside = sum(pool.map(lambda r: setup_vertices(geometry.clip, viewport.directx, wn, hn, screen, r[0], r[1]),
-                           _runs(nv, threads)))
+                           runs(nv, threads)))
     clipped = clipped_polygons(geometry, tri_list, screen, viewport.directx, wn, hn, outside)
     window = sample_window(viewport, hn, wn)
-    runs = _runs(nt, 2 * threads)        # more runs than threads: the binning work is unevenly spread
+    tri_runs = runs(nt, 2 * threads)    # more runs than threads: the binning work is unevenly spread
     # run p's triangles for thread g: lists[p, g, :counts[p, g]] (a run reaches a thread's list at
     # most once per triangle; untouched capacity is never paged in)
-    lists = np.empty((len(runs), threads, max(1, max(k1 - k0 for k0, k1 in runs))), np.int64)
-    counts = np.zeros((len(runs), threads), np.int64)
+    lists = np.empty((len(tri_runs), threads, max(1, max(k1 - k0 for k0, k1 in tri_runs))), np.int64)
+    counts = np.zeros((len(tri_runs), threads), np.int64)
     modes = materials.obj_int[:, O_CULL]
     cull = int(modes[0]) if len(modes) and bool(np.all(modes == modes[0])) else -1
     list(pool.map(lambda p: bin_triangles(geometry.tris, geometry.tri_obj, materials.obj_int, tri_list, every, cull,
-                                          screen, window, threads, runs[p][0], runs[p][1], lists[p], counts[p]),
-                  range(len(runs))))
+                                          screen, window, threads, *tri_runs[p], lists[p], counts[p]),
+                  range(len(tri_runs))))
     no_frags = Fragments(np.zeros(0, np.int64), np.zeros(0, np.int32), np.zeros(0), np.zeros(0))
 
     def draw(g):        # thread g: run 0's triangles, then run 1's, ...: the pass's order
         rpass = RasterPass(viewport, window, (threads, g), False, buf, no_frags)
         poly, rgba = new_polygon(), np.empty(4)
         return sum(rasterize_rows(geometry, materials, lists[p, g, :counts[p, g]], rpass, marks, screen, clipped,
-                                  poly, rgba)[0] for p in range(len(runs)))
+                                  poly, rgba)[0] for p in range(len(tri_runs)))
 
     return int(sum(pool.map(draw, range(threads)))), 0

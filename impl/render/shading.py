@@ -32,7 +32,7 @@ from impl.render.layout import (ATTENUATION_INVERSE_SQUARE, ATTENUATION_LINEAR, 
                                 L_FALLOFF_Y, L_HOTSPOT, L_HOTSPOT_Y, L_POSITION, L_SPECULAR, L_TYPE,
                                 LIGHT_COLUMNS, LIGHT_DIRECTIONAL, LIGHT_SPOT, LIGHT_SPOT_PYRAMID,
                                 LIGHT_TYPES, SPECULAR_BLINN, SPECULAR_PHONG)
-from impl.render.threads import worth_threads
+from impl.render.threads import runs, worth_threads
 
 __all__ = ["ATTENUATION_MODELS", "LIGHT_COLUMNS", "LIGHT_TYPES", "clamp_color", "fog_at", "lighting",
            "pack_frame", "pack_lights", "scale_color_to_max", "shade_points"]
@@ -252,9 +252,7 @@ def shade_points(points, normals, shininess, lights, frame, mask=None, out=None,
     args = (points, normals, gls, np.ascontiguousarray(lights, dtype=np.float64).reshape(-1, LIGHT_COLUMNS),
             np.asarray(frame, dtype=np.float64), mask, *out)
     if pool is not None and worth_threads(threads, points=n):
-        runs = 4 * threads
-        list(pool.map(lambda c: light_points(*args, c * n // runs, (c + 1) * n // runs, np.empty(3), np.empty(3)),
-                      range(runs)))
+        list(pool.map(lambda r: light_points(*args, r[0], r[1], np.empty(3), np.empty(3)), runs(n, 4 * threads)))
     else:
         light_points(*args, 0, -1, np.empty(3), np.empty(3))
     return out

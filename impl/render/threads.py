@@ -19,7 +19,7 @@ import threading
 from concurrent.futures import ThreadPoolExecutor
 
 __all__ = ["ENV_VAR", "PARALLEL_MIN_POINTS", "PARALLEL_MIN_SAMPLES", "PARALLEL_MIN_TRIANGLES", "executor",
-           "resolve_threads", "worth_threads"]
+           "resolve_threads", "runs", "worth_threads"]
 
 ENV_VAR = "IMPL_THREADS"
 #: a pass uses several threads from this many triangles (rasterising), samples (rasterising,
@@ -51,6 +51,11 @@ def worth_threads(threads: int, triangles: int = 0, samples: int = 0, points: in
     """Whether a pass of this size runs on ``threads`` > 1 threads (see ``PARALLEL_MIN_*``)."""
     return threads > 1 and (triangles >= PARALLEL_MIN_TRIANGLES or samples >= PARALLEL_MIN_SAMPLES
                             or points >= PARALLEL_MIN_POINTS)
+
+
+def runs(n: int, parts: int) -> list[tuple[int, int]]:
+    """``n`` items split into ``parts`` contiguous runs [lo, hi), in order, sizes within one."""
+    return [(p * n // parts, (p + 1) * n // parts) for p in range(parts)]
 
 
 def executor(threads: int) -> ThreadPoolExecutor:
