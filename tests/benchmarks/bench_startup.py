@@ -5,6 +5,11 @@ process CPU time (user + system of the subprocess, which a loaded machine inflat
   * warm: the process wall of ``python -m impl render`` on a small fixture (numba cache filled by
     an untimed first run) against the wall of ``python -c "import numba"``, alternated, median
     of ``--repeat`` runs each -- target <= 2x;
+  * numba's floor: the process wall of a script that imports numba and calls one trivial
+    ``@njit(cache=True)`` kernel from a filled cache, alternated with the runs above. Loading any
+    cached kernel makes numba build its typing and lowering registries first (in an
+    environment with scipy that imports ``scipy.linalg`` for its BLAS probe), so this is the
+    least a process that runs a numba kernel can cost, whatever the package does;
   * cold: the process wall of the first render of a canonical fixture with an empty
     ``NUMBA_CACHE_DIR`` (every kernel compiled), median of ``--cold`` runs;
   * with ``--old COMMIT``: both again for that commit, checked out into a temporary git worktree,
@@ -34,6 +39,16 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 WARM_FIXTURE = "tests/scenes/ch15_sphere_lit.toml"
 COLD_FIXTURE = "tests/scenes/ch15_teapot_phong.toml"
+ONE_KERNEL = """import numba
+
+
+@numba.njit(cache=True)
+def one(x):
+    return x + 1
+
+
+one(1)
+"""
 
 
 def _wall(args, env, cwd) -> tuple[float, float]:
@@ -57,6 +72,7 @@ class Tree:
         self.cwd = path or work
         self.cache = work / f"numba-{name}"
         self.out = work / f"{name}.png"
+        self.work = work
 
     def env(self, cache_dir: Path) -> dict:
         env = dict(os.environ, NUMBA_CACHE_DIR=str(cache_dir))
@@ -75,15 +91,27 @@ class Tree:
     def import_numba(self) -> tuple[float, float]:
         return _wall([self.python, "-c", "import numba"], self.env(self.cache), self.cwd)
 
+    def one_kernel(self) -> tuple[float, float]:
+        """numba's floor: one trivial cached kernel called (the script in a folder of its own per
+        tree, so each tree's interpreter keeps its own cache of it)."""
+        script = self.work / f"one-kernel-{self.name}" / "one_kernel.py"
+        if not script.exists():
+            script.parent.mkdir()
+            script.write_text(ONE_KERNEL)
+        return _wall([self.python, str(script)], self.env(script.parent / "cache"), script.parent)
+
 
 def measure(trees, repeat: int, cold_runs: int, work: Path) -> dict:
-    for tree in trees:  # untimed: fills each tree's cache and its .pyc files
+    for tree in trees:  # untimed: fills each tree's caches and its .pyc files
         tree.render(WARM_FIXTURE, tree.cache)
+        tree.one_kernel()
     warm = {t.name: [] for t in trees}
     numba = {t.name: [] for t in trees}
+    floor = {t.name: [] for t in trees}
     for _ in range(repeat):
         for tree in trees:
             numba[tree.name].append(tree.import_numba())
+            floor[tree.name].append(tree.one_kernel())
             warm[tree.name].append(tree.render(WARM_FIXTURE, tree.cache))
     cold = {t.name: [] for t in trees}
     for i in range(cold_runs):
@@ -103,7 +131,9 @@ def measure(trees, repeat: int, cold_runs: int, work: Path) -> dict:
         return out
 
     return {t.name: {"numba": figures(numba[t.name]), "warm": figures(warm[t.name], numba[t.name]),
-                     "cold": figures(cold[t.name])} for t in trees}
+                     "floor": figures(floor[t.name], numba[t.name]),
+                     "warm_floor": figures(warm[t.name], floor[t.name]), "cold": figures(cold[t.name])}
+            for t in trees}
 
 
 def _report(results, old_commit, repeat, cold_runs, load, installed=()) -> str:
@@ -114,16 +144,20 @@ def _report(results, old_commit, repeat, cold_runs, load, installed=()) -> str:
              f"Warm: `python -m impl render {WARM_FIXTURE}` on a filled cache. Cold: `python -m impl "
              f"render {COLD_FIXTURE}` with an empty `NUMBA_CACHE_DIR` (fresh process).", "",
              "Wall and CPU (user + system of the process) seconds, medians; the ratios are medians of the "
-             "per-run ratios to the `import numba` run next to it (the same interpreter's).", "",
+             "per-run ratios to the `import numba` run next to it (the same interpreter's). numba's floor: "
+             "a script that imports numba and calls one trivial `@njit(cache=True)` kernel from a filled "
+             "cache (numba builds its registries before it loads any cached kernel), run next to them.", "",
              *[f"`installed-{k}`: the package installed for `{python}`, run outside the checkout."
                for k, python in enumerate(installed, 1)], *([""] if installed else []),
              "| tree | `import numba` wall / CPU | warm render wall / CPU | warm / import numba, wall | "
-             "warm / import numba, CPU | cold first render wall / CPU |", "|---|---:|---:|---:|---:|---:|"]
+             "warm / import numba, CPU | numba's floor / import numba, wall | warm / numba's floor, wall | "
+             "cold first render wall / CPU |", "|---|---:|---:|---:|---:|---:|---:|---:|"]
     for name, r in results.items():
-        n, w, c = r["numba"], r["warm"], r["cold"]
+        n, w, f, c = r["numba"], r["warm"], r["floor"], r["cold"]
         cold = f"{c['wall']:.1f} / {c['cpu']:.1f}" if cold_runs else "not run"
         lines.append(f"| {name} | {n['wall']:.2f} / {n['cpu']:.2f} | {w['wall']:.2f} / {w['cpu']:.2f} | "
-                     f"{w['wall_ratio']:.2f} | {w['cpu_ratio']:.2f} | {cold} |")
+                     f"{w['wall_ratio']:.2f} | {w['cpu_ratio']:.2f} | {f['wall_ratio']:.2f} | "
+                     f"{r['warm_floor']['wall_ratio']:.2f} | {cold} |")
     if "old" in results:
         new, old = results["this"], results["old"]
         cold = (f", cold first render wall {new['cold']['wall'] / old['cold']['wall']:.2f}x "
