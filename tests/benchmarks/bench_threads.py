@@ -19,6 +19,10 @@ and ``threads=N`` alternately and reports two speed-ups, 1 thread / N threads:
 
 ``--steps`` adds, for the sphere frames, each parallel step's thread CPU (work and critical
 path, named by the function that maps it onto the pool) and the serial rest.
+``--walls`` adds, for the sphere frames, each parallel step on the real pool: its wall time, the
+CPU time of all its threads together and of the busiest one, and that work set against the same
+tasks' CPU time one after another (``--steps``' work): above 1, the threads slow each other down
+(shared caches and memory bandwidth), which the CPU critical path leaves out.
 
 Each figure is the median over rounds of the per-round median over frames. A second CPU
 critical path column takes the fastest frame of all rounds on each side (the one-thread CPU time
@@ -39,6 +43,7 @@ import os
 import platform
 import statistics
 import sys
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -53,6 +58,7 @@ import numba  # noqa: E402
 import impl.render.frame as frame_mod  # noqa: E402
 import impl.render.pipeline as pipeline  # noqa: E402
 from impl.render import render  # noqa: E402
+from impl.render.threads import executor  # noqa: E402
 from impl.scene import load_scene  # noqa: E402
 from impl.visibility import render_scene  # noqa: E402
 
@@ -85,6 +91,39 @@ class RecordingPool:
                                      f"{caller.f_lineno}", [0.0, 0.0])
         step[0] += sum(times)
         step[1] += max(workers)
+        return out
+
+
+class TimingPool:
+    """The real pool, timed: ``map`` runs the tasks on ``pool``'s threads and records, per step
+    (caller), the wall time of the map and each worker thread's CPU time for its tasks; set
+    against :class:`RecordingPool`'s one-after-another CPU time of the same step, it shows how
+    much each task slows down while the other threads run (shared caches, memory bandwidth)."""
+
+    def __init__(self, pool):
+        self.pool = pool
+        self.steps = {}         # caller -> [wall, work (CPU of all threads), busiest thread's CPU] (s)
+
+    def map(self, fn, items):
+        per_thread = {}
+
+        def task(item):
+            start = time.thread_time()
+            result = fn(item)
+            spent = time.thread_time() - start
+            key = threading.get_ident()
+            per_thread[key] = per_thread.get(key, 0.0) + spent     # one thread writes its own key
+            return result
+
+        start = time.perf_counter()
+        out = list(self.pool.map(task, items))
+        wall = time.perf_counter() - start
+        caller = sys._getframe(1)
+        step = self.steps.setdefault(f"{Path(caller.f_code.co_filename).name}:{caller.f_code.co_name}, line "
+                                     f"{caller.f_lineno}", [0.0, 0.0, 0.0])
+        step[0] += wall
+        step[1] += sum(per_thread.values())
+        step[2] += max(per_thread.values(), default=0.0)
         return out
 
 
@@ -163,6 +202,27 @@ def steps(fn, threads, frames):
     return out
 
 
+def walls(fn, threads, frames):
+    """{step: (wall, work, busiest thread's CPU)} of the N-thread frames 1, 2, ... on the real
+    pool, each the median over the frames, and the frames' median wall time, in seconds."""
+    pool = TimingPool(executor(threads))
+    real = pipeline.executor, frame_mod.executor
+    pipeline.executor = frame_mod.executor = lambda n: pool
+    per_step, frame_walls = {}, []
+    try:
+        for k in range(frames):
+            pool.steps = {}
+            start = time.perf_counter()
+            fn(threads, k + 1)
+            frame_walls.append(time.perf_counter() - start)
+            for name, row in pool.steps.items():
+                per_step.setdefault(name, []).append(row)
+    finally:
+        pipeline.executor, frame_mod.executor = real
+    med = statistics.median
+    return {name: tuple(med(r[i] for r in v) for i in range(3)) for name, v in per_step.items()}, med(frame_walls)
+
+
 def paired_ratios(fn, threads, frames):
     """One-thread CPU time over the critical path of the same frame, rendered one right after
     the other (``frames`` pairs): the machine's load drifts between the blocks of frames the
@@ -206,6 +266,9 @@ def main(argv=None) -> int:
     parser.add_argument("--frames", type=int, default=5)
     parser.add_argument("--steps", action="store_true",
                         help="also: each parallel step's thread CPU (work, critical path) for the sphere frames")
+    parser.add_argument("--walls", action="store_true",
+                        help="also: each parallel step's wall time and threads' CPU on the real pool, next to "
+                             "its CPU one task after another, for the sphere frames")
     args = parser.parse_args(argv)
     n = args.threads
     load = [os.getloadavg()[0]]
@@ -257,6 +320,30 @@ def main(argv=None) -> int:
                       "| step (pool.map caller) | work | critical path |", "|---|---:|---:|"]
             lines += [f"| {step} | {1e3 * w:.1f} | {1e3 * p:.1f} |"
                       for step, (w, p) in steps(fn, n, 4 * args.frames).items()]
+            lines.append("")
+    if args.walls:
+        for name, fn in todo:
+            if not name.startswith("sphere"):
+                continue
+            pairs, frame_walls = {}, []     # the same frame one after another, then on the pool
+            for _ in range(4 * args.frames):
+                alone = steps(fn, n, 1)
+                timed, frame_wall = walls(fn, n, 1)
+                frame_walls.append(frame_wall)
+                for step, row in timed.items():
+                    if step in alone:
+                        pairs.setdefault(step, []).append((*row, alone[step][0]))
+            med = statistics.median
+            rows_ = {step: [med(r[i] for r in v) for i in range(4)] + [med(r[1] / r[3] for r in v)]
+                     for step, v in pairs.items()}
+            lines += [f"{name}, {n} threads on the real pool (ms; medians over {4 * args.frames} frames, each "
+                      f"rendered one task after another and then on the pool; frame wall {1e3 * med(frame_walls):.1f}, "
+                      f"of which {1e3 * sum(r[0] for r in rows_.values()):.1f} inside the pool's maps):", "",
+                      "| step (pool.map caller) | wall | work, threads together | busiest thread | "
+                      "work, tasks one after another | together / one after another |",
+                      "|---|---:|---:|---:|---:|---:|"]
+            lines += [f"| {step} | {1e3 * w:.1f} | {1e3 * c:.1f} | {1e3 * b:.1f} | {1e3 * one:.1f} | {ratio:.2f} |"
+                      for step, (w, c, b, one, ratio) in rows_.items()]
             lines.append("")
     text = "\n".join(lines)
     out = ROOT / "tests" / "benchmarks" / "results" / "threads.md"
