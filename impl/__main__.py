@@ -105,7 +105,8 @@ def _render(args) -> int:
     print(f"rendering {scene.name}: {scene.image.width}x{scene.image.height}, "
           f"{len(scene.objects)} objects ...", file=sys.stderr, flush=True)
     try:
-        result = render_scene(scene, ssaa=args.ssaa)
+        # the colour pass needs no G-buffer (with ssaa > 1 that is a second raster and shading pass)
+        result = render_scene(scene, ssaa=args.ssaa, gbuffer=args.pass_name != "color")
         write_image(args.output, result, args.pass_name)
     except (ValueError, OSError, MissingDependency) as exc:   # OSError: impl.atomic.WriteError
         return _fail(" ".join(str(exc).split()))

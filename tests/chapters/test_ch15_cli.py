@@ -31,6 +31,8 @@ def test_every_fixture_renders(fixture):
     assert res.color.shape == (h, w, 3) and np.all(np.isfinite(res.color))
     assert res.gbuffer["object_id"].max() <= len(scene.objects)
     assert res.stats["triangles_submitted"] >= res.stats["triangles_drawn"]
+    bare = render(scene, gbuffer=False)     # what `python -m impl render` computes for the colour pass
+    assert bare.gbuffer == {} and bare.color.tobytes() == res.color.tobytes()
 
 
 def test_png_and_exr_outputs(tmp_path):
@@ -63,6 +65,24 @@ def test_cli_renders_and_matches_the_python_call(tmp_path):
     assert main(["render", str(FIXTURES[0]), "-o", str(out), "--ssaa", "2"]) == 0
     img, _ = read(out)
     assert np.array_equal(img, render(load_scene(FIXTURES[0]), ssaa=2).color)
+
+
+@pytest.mark.parametrize("pass_name, wants_gbuffer", [("color", False), ("depth", True), ("normal", True),
+                                                    ("uv", True), ("id", True)])
+def test_cli_computes_the_gbuffer_only_for_a_gbuffer_pass(tmp_path, monkeypatch, pass_name, wants_gbuffer):
+    """The colour pass is written without computing the G-buffer (which at ssaa > 1 costs a
+    second raster and shading pass at the pixel centres); every other pass gets it."""
+    import impl.visibility.driver as driver
+    asked = []
+    real = driver.render_scene
+
+    def spy(scene, **kwargs):
+        asked.append(kwargs.get("gbuffer", True))
+        return real(scene, **kwargs)
+
+    monkeypatch.setattr(driver, "render_scene", spy)
+    assert main(["render", str(FIXTURES[0]), "-o", str(tmp_path / "x.exr"), "--pass", pass_name]) == 0
+    assert asked == [wants_gbuffer]
 
 
 @pytest.mark.parametrize("args, message", [
