@@ -38,6 +38,7 @@ parallel code gets from these cores). Writes tests/benchmarks/results/threads.md
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import os
 import platform
@@ -151,22 +152,28 @@ def wall(fn, threads, frames):
     return statistics.median(times)
 
 
-def critical_path(fn, threads, frames, first=1):
-    """(median CPU time of the N-thread frames, median critical path, fastest critical path), on
-    a RecordingPool; frames first, first + 1, ..."""
-    pool = RecordingPool(threads)
+@contextlib.contextmanager
+def pool_installed(pool):
+    """The renderer's steps hand their work to ``pool`` instead of the shared executor."""
     real = pipeline.executor, frame_mod.executor
     pipeline.executor = frame_mod.executor = lambda n: pool
     try:
-        cpu, path = [], []
+        yield pool
+    finally:
+        pipeline.executor, frame_mod.executor = real
+
+
+def critical_path(fn, threads, frames, first=1):
+    """(median CPU time of the N-thread frames, median critical path, fastest critical path), on
+    a RecordingPool; frames first, first + 1, ..."""
+    cpu, path = [], []
+    with pool_installed(RecordingPool(threads)) as pool:
         for k in range(frames):
             pool.saved = 0.0
             start = time.thread_time()
             fn(threads, first + k)
             cpu.append(time.thread_time() - start)
             path.append(cpu[-1] - pool.saved)
-    finally:
-        pipeline.executor, frame_mod.executor = real
     return statistics.median(cpu), statistics.median(path), min(path)
 
 
@@ -180,45 +187,35 @@ def one_thread_cpu(fn, frames, first=1):
     return statistics.median(times), min(times)
 
 
-def steps(fn, threads, frames):
+def steps(fn, threads, frames, first=1):
     """{step: (work, critical path)} and (work, critical path) of the rest (serial), in seconds, of
-    the N-thread frames on a RecordingPool, each the minimum over the frames."""
-    pool = RecordingPool(threads)
-    real = pipeline.executor, frame_mod.executor
-    pipeline.executor = frame_mod.executor = lambda n: pool
+    the N-thread frames first, first + 1, ... on a RecordingPool, each the minimum over the frames."""
     per_step, serial = {}, []
-    try:
+    with pool_installed(RecordingPool(threads)) as pool:
         for k in range(frames):
             pool.steps = {}
             start = time.thread_time()
-            fn(threads, k + 1)
+            fn(threads, first + k)
             serial.append(time.thread_time() - start - sum(w for w, _ in pool.steps.values()))
             for name, (work, path) in pool.steps.items():
                 per_step.setdefault(name, []).append((work, path))
-    finally:
-        pipeline.executor, frame_mod.executor = real
     out = {name: (min(w for w, _ in v), min(p for _, p in v)) for name, v in per_step.items()}
     out["serial (outside the pool)"] = (min(serial), min(serial))
     return out
 
 
-def walls(fn, threads, frames):
-    """{step: (wall, work, busiest thread's CPU)} of the N-thread frames 1, 2, ... on the real
-    pool, each the median over the frames, and the frames' median wall time, in seconds."""
-    pool = TimingPool(executor(threads))
-    real = pipeline.executor, frame_mod.executor
-    pipeline.executor = frame_mod.executor = lambda n: pool
+def walls(fn, threads, frames, first=1):
+    """{step: (wall, work, busiest thread's CPU)} of the N-thread frames first, first + 1, ... on
+    the real pool, each the median over the frames, and the frames' median wall time, in seconds."""
     per_step, frame_walls = {}, []
-    try:
+    with pool_installed(TimingPool(executor(threads))) as pool:
         for k in range(frames):
             pool.steps = {}
             start = time.perf_counter()
-            fn(threads, k + 1)
+            fn(threads, first + k)
             frame_walls.append(time.perf_counter() - start)
             for name, row in pool.steps.items():
                 per_step.setdefault(name, []).append(row)
-    finally:
-        pipeline.executor, frame_mod.executor = real
     med = statistics.median
     return {name: tuple(med(r[i] for r in v) for i in range(3)) for name, v in per_step.items()}, med(frame_walls)
 
@@ -326,9 +323,9 @@ def main(argv=None) -> int:
             if not name.startswith("sphere"):
                 continue
             pairs, frame_walls = {}, []     # the same frame one after another, then on the pool
-            for _ in range(4 * args.frames):
-                alone = steps(fn, n, 1)
-                timed, frame_wall = walls(fn, n, 1)
+            for k in range(4 * args.frames):
+                alone = steps(fn, n, 1, first=k + 1)
+                timed, frame_wall = walls(fn, n, 1, first=k + 1)
                 frame_walls.append(frame_wall)
                 for step, row in timed.items():
                     if step in alone:
