@@ -54,26 +54,12 @@ render_scene(dataclasses.replace(scene, objects=(dataclasses.replace(obj, **copi
 """
 
 PROFILE = """
-import collections, sys, time
+import sys, time
 from numba.core import event
+from compile_profile import CompileTimes
 
-exclusive, inclusive, stack = collections.Counter(), collections.Counter(), []
-
-class Listener(event.Listener):
-    def on_start(self, ev):
-        stack.append([time.process_time(), 0.0])
-
-    def on_end(self, ev):
-        start, children = stack.pop()
-        spent = time.process_time() - start
-        if stack:
-            stack[-1][1] += spent
-        fn = getattr(ev.data["dispatcher"], "py_func", ev.data["dispatcher"])
-        name = fn.__module__.split(".")[-1] + "." + fn.__qualname__
-        exclusive[name] += spent - children
-        inclusive[name] += spent
-
-event.register("numba:compile", Listener())
+times = CompileTimes()
+event.register("numba:compile", times)
 start = time.process_time()
 from impl.__main__ import main
 sys.argv = ["impl", "render", sys.argv[1], "-o", sys.argv[2]]
@@ -82,10 +68,10 @@ try:
 except SystemExit:
     pass
 print(f"process CPU from the import of impl: {time.process_time() - start:.2f} s; "
-      f"compiling: {sum(exclusive.values()):.2f} s in {len(exclusive)} functions")
+      f"compiling: {sum(times.exclusive.values()):.2f} s in {len(times.exclusive)} functions")
 print("exclusive  inclusive  function")
-for name, spent in exclusive.most_common():
-    print(f"{spent:9.2f}  {inclusive[name]:9.2f}  {name}")
+for name, spent in times.exclusive.most_common():
+    print(f"{spent:9.2f}  {times.inclusive[name]:9.2f}  {name}")
 """
 
 
@@ -172,7 +158,8 @@ def main() -> None:
             cache = work / "cache-profile"
             cache.mkdir()
             subprocess.run([sys.executable, "-c", PROFILE, TEAPOT, str(work / "profile.png")], cwd=ROOT,
-                           env=dict(os.environ, PYTHONPATH=str(ROOT), NUMBA_CACHE_DIR=str(cache)), check=True)
+                           env=dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), str(ROOT / "tests" / "benchmarks")]),
+                                    NUMBA_CACHE_DIR=str(cache)), check=True)
             return
         trees = [Tree("this", ROOT, work)]
         old_path = work / "old"

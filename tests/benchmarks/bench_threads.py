@@ -67,6 +67,11 @@ SPHERES = [(224, 512), (708, 1024)]
 FIXTURES_256 = ["ch15_sphere_lit", "ch15_teapot_phong", "ch16_grid_city"]
 
 
+def _step_name(caller) -> str:
+    """A parallel step, named by the frame of the ``pool.map`` call: "file.py:function, line N"."""
+    return f"{Path(caller.f_code.co_filename).name}:{caller.f_code.co_name}, line {caller.f_lineno}"
+
+
 class RecordingPool:
     """An executor whose ``map`` runs the tasks in order in the calling thread, recording the
     thread CPU time of each; ``saved`` sums, per map, the tasks' total time minus the time
@@ -87,9 +92,7 @@ class RecordingPool:
         for t in times:
             workers[workers.index(min(workers))] += t
         self.saved += sum(times) - max(workers)
-        caller = sys._getframe(1)
-        step = self.steps.setdefault(f"{Path(caller.f_code.co_filename).name}:{caller.f_code.co_name}, line "
-                                     f"{caller.f_lineno}", [0.0, 0.0])
+        step = self.steps.setdefault(_step_name(sys._getframe(1)), [0.0, 0.0])
         step[0] += sum(times)
         step[1] += max(workers)
         return out
@@ -119,9 +122,7 @@ class TimingPool:
         start = time.perf_counter()
         out = list(self.pool.map(task, items))
         wall = time.perf_counter() - start
-        caller = sys._getframe(1)
-        step = self.steps.setdefault(f"{Path(caller.f_code.co_filename).name}:{caller.f_code.co_name}, line "
-                                     f"{caller.f_lineno}", [0.0, 0.0, 0.0])
+        step = self.steps.setdefault(_step_name(sys._getframe(1)), [0.0, 0.0, 0.0])
         step[0] += wall
         step[1] += sum(per_thread.values())
         step[2] += max(per_thread.values(), default=0.0)

@@ -11,7 +11,8 @@ records (every xdist worker writes one JSON file there when it finishes)::
 Each record holds, per compiled function (module.qualname), the compile CPU time exclusive of
 the functions it compiled in turn (numba's ``numba:compile`` events, as
 ``bench_cold_compile.py --profile``), how many times it was compiled (type specialisations), and
-the worker's whole CPU time. Subprocesses that tests start are not counted.
+the worker's whole CPU time. Subprocesses that tests start are not counted. The listener,
+:class:`CompileTimes`, is also what ``bench_cold_compile.py --profile`` uses.
 """
 from __future__ import annotations
 
@@ -22,14 +23,18 @@ import sys
 import time
 from pathlib import Path
 
+from numba.core import event
+
 ENV_VAR = "COMPILE_PROFILE_DIR"
 
 
-class _CompileTimes:
-    """numba ``numba:compile`` listener: exclusive CPU seconds and compile count per function."""
+class CompileTimes(event.Listener):
+    """numba ``numba:compile`` listener: per function (module.qualname), the compile CPU seconds
+    exclusive of the functions it compiled in turn, inclusive of them, and the compile count."""
 
     def __init__(self):
-        self.exclusive, self.count, self._stack = collections.Counter(), collections.Counter(), []
+        self.exclusive, self.inclusive, self.count = (collections.Counter() for _ in range(3))
+        self._stack = []
 
     def on_start(self, event):
         self._stack.append([time.process_time(), 0.0])
@@ -42,22 +47,16 @@ class _CompileTimes:
         func = getattr(event.data["dispatcher"], "py_func", event.data["dispatcher"])
         name = f"{func.__module__}.{func.__qualname__}"
         self.exclusive[name] += spent - children
+        self.inclusive[name] += spent
         self.count[name] += 1
 
 
-_times = None
+_times = CompileTimes()
 
 
 def pytest_configure(config):
-    global _times
     if not os.environ.get(ENV_VAR):
         raise SystemExit(f"compile_profile: set ${ENV_VAR} to the folder for its records")
-    from numba.core import event
-
-    class Listener(_CompileTimes, event.Listener):
-        pass
-
-    _times = Listener()
     event.register("numba:compile", _times)
 
 
